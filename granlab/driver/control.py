@@ -1,0 +1,78 @@
+"""Mixed control: six linear restrictions per increment,
+
+    M . d_sigma + N . d_eps = b        (Voigt, stress in kPa, tensor-shear strains)
+
+solved for the strain increment with the material's tangent D (Newton on the
+restriction residual).  The material is any object with
+``update(state, d_eps) -> (sigma_kPa, state, D_kPa, info)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..micromech.homogenize import IncrementFailure
+
+
+@dataclass(frozen=True)
+class Restriction:
+    M: np.ndarray  # (6, 6)
+    N: np.ndarray  # (6, 6)
+    b: np.ndarray  # (6,)
+
+    @property
+    def stress_rows(self) -> np.ndarray:
+        return np.any(self.M != 0, axis=1)
+
+
+class ControlFailure(RuntimeError):
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
+@dataclass
+class ControlInfo:
+    outer: int
+    inner: int
+    residual: float  # material equilibrium residual (max |R| / mean f_n)
+    control_residual: float  # restriction residual (scaled)
+
+
+def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess: np.ndarray,
+                tol: float = 1e-8, max_iter: int = 12):
+    """Find d_eps with M d_sigma + N d_eps = b.  Returns
+    (d_eps, sigma_kPa, new_state, D, ControlInfo).  Raises ControlFailure."""
+    p = max(abs(float(np.mean(sigma_kPa[:3]))), 1.0)
+    srow = r.stress_rows
+    # restriction residuals are scaled to relative stress (by p) and to strain
+    scale = np.where(srow, p, 1e-3)
+    J = r.M @ D_guess + r.N
+    try:
+        deps = np.linalg.solve(J, r.b)
+    except np.linalg.LinAlgError:
+        deps = np.linalg.lstsq(J, r.b, rcond=None)[0]
+    inner = 0
+    prev = np.inf
+    for it in range(1, max_iter + 1):
+        try:
+            sig, new, D, info = material.update(state, deps)
+        except IncrementFailure as exc:
+            raise ControlFailure(f"material point: {exc.reason}") from None
+        inner += info.iterations
+        res = r.M @ (sig - sigma_kPa) + r.N @ deps - r.b
+        cres = float(np.max(np.abs(res) / scale))
+        if cres <= tol:
+            return deps, sig, new, D, ControlInfo(it, inner, info.residual, cres)
+        if it > 3 and cres > 0.5 * prev:
+            raise ControlFailure(f"mixed control stalled (residual {cres:.2e})")
+        prev = cres
+        J = r.M @ D + r.N
+        try:
+            deps = deps - np.linalg.solve(J, res)
+        except np.linalg.LinAlgError:
+            raise ControlFailure("singular mixed-control Jacobian M D + N (the prescribed "
+                                 "stress path cannot be followed here)") from None
+    raise ControlFailure(f"mixed control did not converge in {max_iter} iterations (residual {cres:.2e})")

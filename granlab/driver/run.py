@@ -1,0 +1,257 @@
+"""Run one element test: initial state, then each step increment by increment.
+
+The integrator reports, the driver decides: a failed increment is halved (up to
+``max_cutbacks`` times) and the increment grows back after successes; a test
+that still cannot proceed stops with a TestFailure naming the step, the strain,
+the state and the reason, and the rows computed so far are kept.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from .. import config as C
+from ..micromech import Material, MaterialError, Numerics
+from ..micromech.voigt import eps_q_invariant, q_invariant
+from . import paths as P
+from .control import ControlFailure, solve_mixed
+
+COMPLETED, LIQUEFIED, FAILED = "completed", "liquefied", "failed"
+
+
+class TestFailure(RuntimeError):
+    def __init__(self, step: int, kind: str, q: dict, reason: str):
+        self.step, self.kind, self.q, self.reason = step, kind, q, reason
+        super().__init__(
+            f"step {step + 1} ({kind}) stopped at eps_a = {q['eps_a']:.5f}, p = {q['p_kPa']:.2f} kPa, "
+            f"q = {q['q_kPa']:.2f} kPa, e = {q['e']:.4f}: {reason}")
+
+
+@dataclass
+class Result:
+    name: str
+    data: pd.DataFrame
+    status: str
+    reason: str = ""
+    run_time_s: float = 0.0
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def completed(self) -> bool:
+        return self.status in (COMPLETED, LIQUEFIED)
+
+
+def sand_kwargs(sand: C.Sand, fabric: C.Fabric) -> dict:
+    sp = sand.parameters
+    return dict(
+        kn0=sp.kn0_N_per_mm, ne=sp.ne, krR=sp.krR, phi_c=sp.phi_c_deg, e_ref=sp.e_ref, lam=sp.lambda_,
+        xi=sp.xi, nb=sp.n_b, nd=sp.n_d, A_d=sp.A_d, h=sp.h, d50=sp.d50_mm, a20=fabric.a20, a22=fabric.a22,
+        b22=fabric.b22, m=sp.m, V=sp.V, X=sp.X, p_ref_kPa=sp.p_ref_kPa,
+        coordination=(sp.coordination.c0, sp.coordination.c1), cap=sp.cap.enabled, n_cap=sp.cap.n,
+        rho_c=sp.cap.rho_c, ocr=sp.cap.ocr)
+
+
+def build_material(cfg: C.Config, test: C.TestConfig) -> Material:
+    num = cfg.numerics
+    numerics = Numerics(rule=num.rule, contact_tol=num.contact_tol, contact_substeps=num.contact_substeps,
+                        equilibrium_tol=num.equilibrium_tol)
+    return Material.from_params(omega=test.omega_deg, numerics=numerics,
+                                **sand_kwargs(cfg.sand, cfg.effective_fabric))
+
+
+def quantities(sigma, eps, e, ctx: P.Context) -> dict:
+    p = float(np.mean(sigma[:3]))
+    q = q_invariant(sigma)
+    out = dict(eps_a=float(eps[0]), eps_r=float(0.5 * (eps[1] + eps[2])), eps_v=float(np.sum(eps[:3])),
+               eps_q=eps_q_invariant(eps), sigma_1_kPa=float(sigma[0]), sigma_2_kPa=float(sigma[1]),
+               sigma_3_kPa=float(sigma[2]), p_kPa=p, q_kPa=q, eta=q / p if p > 0 else np.nan, e=float(e),
+               sigma_a_kPa=float(sigma[0]))
+    if ctx.sr0 is not None:
+        u = ctx.sr0 - 0.5 * (sigma[1] + sigma[2])
+        out["u_kPa"] = float(u)
+        out["ru"] = float(u / ctx.sr0)
+    den = sigma[0] - sigma[2]
+    out["b"] = float((sigma[1] - sigma[2]) / den) if abs(den) > 1e-9 * max(p, 1.0) else np.nan
+    out["cycle"] = 1 + ctx.reversals // 2
+    out["cycles"] = ctx.reversals // 2
+    pts = ctx.cycle_eps_hist[-2:] + [float(eps[0])]
+    out["eps_a_da"] = max(pts) - min(pts)
+    return out
+
+
+_CONTINUOUS = ("eps_a", "eps_v", "q_kPa", "p_kPa", "eta", "sigma_a_kPa", "ru")
+
+
+def _crossed(target, v0, v_old, v_new) -> bool:
+    side = np.sign(target - v0)
+    if side == 0:
+        return True
+    return np.sign(target - v_new) != side
+
+
+class _StepDone(Exception):
+    pass
+
+
+def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None) -> Result:
+    """Run one test of a config.  Never raises for a simulation problem: the
+    Result says how the test ended."""
+    t0 = time.perf_counter()
+    num = cfg.numerics
+    mat = material or build_material(cfg, test)
+    sig0 = test.initial.stress()
+    state = mat.initial_state(sig0, test.initial.e0)
+    ctx = P.Context(sigma=sig0.copy(), eps=np.zeros(6), e=test.initial.e0)
+    any_undrained = any(P.is_undrained(s) for s in test.steps)
+    any_cyclic = any(isinstance(s, C.CyclicTriaxialStep) for s in test.steps)
+    any_b = any(isinstance(s, C.TrueTriaxialStep) for s in test.steps)
+    rows: list[dict] = []
+    stats = dict(increments=0, cutbacks=0, outer_iterations=0)
+
+    def record(step_i, iters, resid, q):
+        row = {"step": step_i + 1}
+        for k in ("eps_a", "eps_r", "eps_v", "eps_q", "sigma_1_kPa", "sigma_2_kPa", "sigma_3_kPa",
+                  "p_kPa", "q_kPa", "eta", "e"):
+            row[k] = q[k]
+        if any_undrained:
+            row["u_kPa"] = q.get("u_kPa", 0.0)
+        if any_b:
+            row["b"] = q["b"]
+        if any_cyclic:
+            row["cycle"] = q["cycle"]
+        row["iterations"] = iters
+        row["residual"] = resid
+        rows.append(row)
+
+    record(-1, 0, 0.0, quantities(ctx.sigma, ctx.eps, ctx.e, ctx))
+    rows[0]["step"] = 0
+    _, _, D, _ = mat.update(state, np.zeros(6))
+    status, reason = COMPLETED, ""
+    try:
+        for si, step in enumerate(test.steps):
+            kind = step.kind
+            ctx.step_sigma0 = ctx.sigma.copy()
+            ctx.step_eps0 = ctx.eps.copy()
+            ctx.ramp_done = 0.0
+            if P.is_undrained(step) and ctx.sr0 is None:
+                ctx.sr0 = float(0.5 * (ctx.sigma[1] + ctx.sigma[2]))
+            if isinstance(step, C.CyclicTriaxialStep):
+                ctx.cyc_sign, ctx.reversals = 1.0, 0
+                ctx.cycle_eps_hist = [float(ctx.eps[0])]
+            q_start = quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
+            until = getattr(step, "until", None)
+            if until is not None:
+                for k in _CONTINUOUS:
+                    tv = getattr(until, k)
+                    if tv is not None and k in q_start and tv == q_start[k]:
+                        raise TestFailure(si, kind, {**q_start}, f"until.{k} = {tv} is met at the step start")
+            h_nom = P.nominal_increment(step, num)
+            h = h_nom
+            n_inc = 0
+            while True:
+                if n_inc >= num.max_increments:
+                    raise TestFailure(si, kind, quantities(ctx.sigma, ctx.eps, ctx.e, ctx),
+                                      f"no end condition met in {num.max_increments} increments")
+                q_old = quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
+                # the part of the step still to go, for targets reached exactly by size
+                h_try = h
+                last = False
+                if P.drive_kind(step) == P.STRESS:
+                    rem = abs(step.p_kPa - q_old["p_kPa"])
+                    if rem <= h_try * (1 + 1e-9):
+                        h_try, last = rem, True
+                elif P.drive_kind(step) == P.RAMP:
+                    rem = 1.0 - ctx.ramp_done
+                    if rem <= h_try * (1 + 1e-9):
+                        h_try, last = rem, True
+                elif until is not None and until.eps_a is not None and not isinstance(step, C.CyclicTriaxialStep):
+                    rem = abs(until.eps_a - q_old["eps_a"])
+                    if rem <= h_try * (1 + 1e-9):
+                        h_try = rem
+                cut = 0
+                while True:
+                    try:
+                        r = P.restriction(step, ctx, h_try)
+                        deps, sig, new, Dn, cinfo = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
+                        break
+                    except ControlFailure as exc:
+                        cut += 1
+                        stats["cutbacks"] += 1
+                        if cut > num.max_cutbacks:
+                            raise TestFailure(si, kind, q_old, f"{exc.reason} after {num.max_cutbacks} cut-backs "
+                                              f"(increment {h_try:.3g})") from None
+                        h_try *= 0.5
+                        last = False
+                q_new = quantities(sig, ctx.eps + deps, new.e, ctx)
+                # events: end conditions and cyclic reversals, landed by interpolation
+                events = []
+                if until is not None:
+                    for k in _CONTINUOUS:
+                        tv = getattr(until, k)
+                        if tv is not None and k in q_new and _crossed(tv, q_start[k], q_old[k], q_new[k]):
+                            events.append(("until", k, tv))
+                if isinstance(step, C.CyclicTriaxialStep):
+                    key, amp = (("q_kPa", step.amplitude_q_kPa) if step.control == "stress"
+                                else ("eps_a", step.amplitude_eps_a))
+                    tv = ctx.cyc_sign * amp
+                    if (q_new[key] - tv) * ctx.cyc_sign >= 0:
+                        events.append(("reverse", key, tv))
+                landed = False
+                for ev, key, tv in events:
+                    dv = q_new[key] - q_old[key]
+                    if abs(q_new[key] - tv) > 1e-9 * max(abs(tv), 1.0) and dv != 0:
+                        theta = float(np.clip((tv - q_old[key]) / dv, 1e-6, 1.0))
+                        try:
+                            r = P.restriction(step, ctx, h_try * theta)
+                            deps, sig, new, Dn, cinfo = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
+                            h_try *= theta
+                            q_new = quantities(sig, ctx.eps + deps, new.e, ctx)
+                        except ControlFailure:
+                            pass  # keep the overshooting increment
+                    landed = True
+                    break
+                # commit
+                state, D = new, Dn
+                ctx.sigma, ctx.eps, ctx.e = sig.copy(), ctx.eps + deps, new.e
+                if P.drive_kind(step) == P.RAMP:
+                    ctx.ramp_done += h_try
+                n_inc += 1
+                stats["increments"] += 1
+                stats["outer_iterations"] += cinfo.outer
+                q_now = quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
+                record(si, cinfo.inner, cinfo.residual, q_now)
+                h = min(h_nom, h * 1.5) if cut == 0 else h_try
+                if q_now["p_kPa"] < num.liquefaction_p_kPa:
+                    status, reason = LIQUEFIED, f"p fell below {num.liquefaction_p_kPa} kPa in step {si + 1}"
+                    raise _StepDone
+                if last:
+                    break
+                done = False
+                if landed:
+                    ev, key, tv = events[0]
+                    if ev == "reverse":
+                        ctx.reversals += 1
+                        ctx.cyc_sign *= -1.0
+                        ctx.cycle_eps_hist.append(q_now["eps_a"])
+                    else:
+                        done = True
+                if until is not None:
+                    if until.cycles is not None and q_now["cycles"] >= until.cycles:
+                        done = True
+                    if until.eps_a_da is not None and q_now["eps_a_da"] >= until.eps_a_da:
+                        done = True
+                if done:
+                    break
+    except _StepDone:
+        pass
+    except TestFailure as exc:
+        status, reason = FAILED, str(exc)
+    except MaterialError as exc:
+        status, reason = FAILED, str(exc)
+    df = pd.DataFrame(rows)
+    run_time = time.perf_counter() - t0
+    return Result(test.name, df, status, reason, run_time, meta=stats)

@@ -1,0 +1,315 @@
+"""The SANISAND-type contact law of the paper (Eqs. 2-7), vectorised over contacts.
+
+Units: force N, displacement mm.  Compression positive (f_n > 0 presses the
+particles together, delta_n > 0 brings them closer).  Local frame (n, s, t):
+``fn`` is the normal force, ``fr`` (..., 2) the tangential force in (s, t),
+``al`` (..., 2) the back-ratio alpha, ``fn0`` the cap size (unused when the cap
+is off).
+
+One implementation of the equations (`_yield`, `_rate`, `_elastic`) serves both the
+integration of a displacement increment and its consistent tangent: the tangent
+is obtained by complex-step differentiation of the very same integration
+(every operation below is complex-analytic on the path taken; all branch
+decisions are made on real parts), so it is the exact algorithmic tangent of
+the scheme to round-off.
+
+Integration of one displacement increment from a committed state: an implicit
+(backward Euler) elastic-predictor / plastic-corrector return.  The contact law
+is stiff in displacement space: the yield surface is tiny (m = 0.01) and the
+back-ratio relaxes to its bound over a slip of ~1/h_eff (~1e-4 mm for Hostun),
+far below a typical increment, so explicit substepping is limited by stability
+(a trial with Sloan's modified Euler needed ~150 substeps per increment).
+The return is reduced to a few unknowns: the tangential flow is radial in the
+(s, t) plane, so the end direction s = unit(f_r^trial - f_n alpha) and the
+multiplier follow in closed form from (f_n, alpha, f_n0); the normal force obeys
+the exact closed form of the power law on its elastic part.  The remaining
+equations (normal law, hardening, cap) are solved by Newton per contact.
+Every loop is bounded; failures are reported, never hidden.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+COMPLEX_STEP = 1e-30
+
+
+@dataclass(frozen=True)
+class ContactParams:
+    kn0: float  # N/mm, normal stiffness at f_ref
+    ne: float  # exponent of the normal stiffness law
+    krR: float  # k_r / k_n
+    f_ref: float  # N, reference force
+    f_floor: float  # N, floor force for the stiffness law
+    m: float  # yield surface opening
+    A_d: float  # dilatancy constant
+    h: float  # hardening constant (scaled by k_n / f_n)
+    V: float  # flow-rule exponent
+    X: float  # flow-rule constant
+    l: float  # mm, branch length
+    cap: bool = False
+    n_cap: float = 20.0  # cap shape exponent n
+    rho_c: float = 0.01  # cap hardening: df_n0 = f_n0 <ddelta_n^p> / (rho_c l)
+    tol: float = 1e-11  # tolerance of the local (per-contact) Newton (scaled residual)
+    substeps: int = 1  # equal sub-increments of one displacement increment
+    max_iter: int = 60
+
+
+class ContactFailure(RuntimeError):
+    """The contact integration could not proceed (reason in the message)."""
+
+
+def _re(x):
+    return np.real(x)
+
+
+def _norm2(z):
+    """Complex-analytic Euclidean norm of the last axis (length 2)."""
+    return np.sqrt(z[..., 0] * z[..., 0] + z[..., 1] * z[..., 1])
+
+
+def _dot2(a, b):
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
+def normal_stiffness(p: ContactParams, fn):
+    """k_n = k_n0 (f_n / f_ref)^n_e with f_n floored at f_floor."""
+    f = np.where(_re(fn) > p.f_floor, fn, p.f_floor)
+    return p.kn0 * (f / p.f_ref) ** p.ne
+
+
+def _phi(p: ContactParams, f):
+    """Normal 'potential': d(phi)/df = 1/k_n(f); linear below the floor."""
+    c = (1.0 - p.ne) * p.kn0 * p.f_ref ** (-p.ne)
+    k_floor = p.kn0 * (p.f_floor / p.f_ref) ** p.ne
+    phi_floor = p.f_floor ** (1.0 - p.ne) / c
+    above = _re(f) >= p.f_floor
+    fa = np.where(above, f, p.f_floor)
+    return np.where(above, fa ** (1.0 - p.ne) / c, phi_floor + (f - p.f_floor) / k_floor)
+
+
+def _phi_inv(p: ContactParams, y):
+    c = (1.0 - p.ne) * p.kn0 * p.f_ref ** (-p.ne)
+    k_floor = p.kn0 * (p.f_floor / p.f_ref) ** p.ne
+    phi_floor = p.f_floor ** (1.0 - p.ne) / c
+    above = _re(y) >= phi_floor
+    ya = np.where(above, y, phi_floor)
+    return np.where(above, (c * ya) ** (1.0 / (1.0 - p.ne)), p.f_floor + k_floor * (y - phi_floor))
+
+
+def _elastic(p: ContactParams, fn0, fr0, dn, dr, beta):
+    """Elastic state after the fraction beta of the displacement increment (dn, dr).
+
+    Exact for the hypo-elastic law along a straight path: f_n from the closed form
+    of the power law, f_r = f_r0 + k_rR (Delta f_n / Delta delta_n) Delta delta_r.
+    """
+    bn = beta * dn
+    fn = _phi_inv(p, _phi(p, fn0) + bn)
+    small = np.abs(_re(bn)) <= 1e-13 * p.f_ref / p.kn0
+    ksec = np.where(small, normal_stiffness(p, fn0), (fn - fn0) / np.where(small, 1.0, bn))
+    fr = fr0 + (p.krR * ksec * beta)[..., None] * dr
+    return fn, fr
+
+
+def _cap_g(p: ContactParams, fn, fn0):
+    """Cap factor g = 1 - (f_n/f_n0)^n and its derivatives (1 without the cap)."""
+    if not p.cap:
+        one = np.ones_like(fn)
+        return one, 0.0 * fn, 0.0 * fn
+    ratio = (fn / fn0) ** p.n_cap
+    return 1.0 - ratio, -p.n_cap * ratio / fn, p.n_cap * ratio / fn0
+
+
+def _yield(p: ContactParams, fn, fr, al, fn0):
+    """F = |f_r - f_n alpha|^2 - m^2 f_n^2 g (paper Eq. 3, vector form), and its scale."""
+    z = fr - fn[..., None] * al
+    g, _, _ = _cap_g(p, fn, fn0)
+    scale = (p.m * _re(fn)) ** 2
+    return _dot2(z, z) - (p.m * fn) ** 2 * g, scale
+
+
+def _dF_dbeta(p: ContactParams, fn, fr, al, fn0, dn, dr):
+    """Rate of F along the elastic path: grad F . (k_n dn, k_r dr) (raw gradient)."""
+    z = fr - fn[..., None] * al
+    g, dg_dfn, _ = _cap_g(p, fn, fn0)
+    kn = normal_stiffness(p, fn)
+    Fn = -2.0 * _dot2(al, z) - p.m**2 * (2.0 * fn * g + fn**2 * dg_dfn)
+    return Fn * kn * dn + 2.0 * p.krR * kn * _dot2(z, dr)
+
+
+def _yield_grad(p: ContactParams, fn, fr, al, fn0):
+    """Gradient of F divided by 2|z| (so that the open wedge gives the gradient of
+    |f_r - f_n alpha| - m f_n): returns (F_n, F_r, F_alpha, F_fn0, z, |z|)."""
+    z = fr - fn[..., None] * al
+    zn = _norm2(z)
+    zs = np.where(_re(zn) > 0, zn, 1.0)
+    g, dg_dfn, dg_dfn0 = _cap_g(p, fn, fn0)
+    Fn = (-2.0 * _dot2(al, z) - p.m**2 * (2.0 * fn * g + fn**2 * dg_dfn)) / (2.0 * zs)
+    Fr = z / zs[..., None]
+    Fa = -fn[..., None] * Fr
+    Ff0 = -(p.m**2) * fn**2 * dg_dfn0 / (2.0 * zs)
+    return Fn, Fr, Fa, Ff0, z, zs
+
+
+
+def _radius(p: ContactParams, fn, fn0):
+    """Yield-surface radius r_s in eta-space: m sqrt(g)."""
+    g, _, _ = _cap_g(p, fn, fn0)
+    g = np.where(_re(g) > 1e-12, g, 1e-12)
+    return p.m * np.sqrt(g)
+
+
+def _secant(p: ContactParams, fn_a, fn):
+    """Secant normal stiffness between fn_a and fn on the elastic law."""
+    dphi = _phi(p, fn) - _phi(p, fn_a)
+    small = np.abs(_re(dphi)) <= 1e-13 * p.f_ref / p.kn0
+    return np.where(small, normal_stiffness(p, fn_a), (fn - fn_a) / np.where(small, 1.0, dphi)), dphi
+
+
+def _return_map(p: ContactParams, fn_a, fr_a, al_a, f0_a, dn, dr, fn, al, f0, ab, ad):
+    """Given trial unknowns (fn, alpha, fn0), the derived end state and the
+    residuals of the backward-Euler return."""
+    ksec, dphi = _secant(p, fn_a, fn)
+    kr = p.krR * ksec
+    eta_a = fr_a / fn_a[..., None]
+    expo_X = p.X * np.exp(-p.V * _radius(p, fn_a, f0_a))
+    ztr = fr_a + kr[..., None] * (dr - expo_X[..., None] * eta_a) - fn[..., None] * al
+    rho = _norm2(ztr)
+    rho_s = np.where(_re(rho) > 0, rho, 1.0)
+    s = ztr / rho_s[..., None]
+    rs = _radius(p, fn, f0)
+    lam = (rho - rs * fn) / (kr * rs)
+    Rn = p.A_d * (ad - _dot2(al, s)) * rs + np.exp(-p.V * rs)
+    kn = normal_stiffness(p, fn)
+    H = p.h * kn / fn * rs
+    E1 = (dphi - (dn - lam * Rn)) * (normal_stiffness(p, fn_a) / fn_a)
+    E2 = al - al_a - (lam * H)[..., None] * (ab * s - al)
+    out = [E1, E2[..., 0], E2[..., 1]]
+    if p.cap:
+        Rp = np.where(_re(Rn) > 0, Rn, 0.0)
+        out.append((f0 - f0_a - lam * f0 * Rp / (p.rho_c * p.l)) / f0_a)
+    fr = fn[..., None] * (al + rs[..., None] * s)
+    return np.stack(out, axis=-1), fr, lam
+
+
+def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
+    # elastic trial (exact for the power law along the increment)
+    fn_t = _phi_inv(p, _phi(p, fn) + dn)
+    ksec, _ = _secant(p, fn, fn_t)
+    fr_t = fr + (p.krR * ksec)[..., None] * dr
+    rs_t = _radius(p, fn_t, fn0)
+    z_t = fr_t - fn_t[..., None] * al
+    F_t = _re(_norm2(z_t) - rs_t * fn_t)[0]
+    openc = _re(fn)[0] <= p.f_floor
+    plastic = (F_t > 1e-12 * p.m * np.maximum(_re(fn_t)[0], p.f_floor)) & ~openc
+    info.n_open = int(np.count_nonzero(openc))
+    info.n_plastic = int(np.count_nonzero(plastic))
+    idx = np.nonzero(plastic)[0]
+    if idx.size == 0:
+        return fn_t, fr_t, al, fn0
+    sub = lambda a: a[:, idx]  # noqa: E731
+    fa, fra, ala, f0a, dna, dra = map(sub, (fn, fr, al, fn0, dn, dr))
+    args = (p, fa, fra, ala, f0a, dna, dra)
+    # start the return from the trial normal force, or from the committed one
+    # where the trial opens the contact (plastic dilation may keep it closed)
+    fn_start = np.where(_re(fn_t[:, idx]) > 0.5 * _re(fa), fn_t[:, idx], fa)
+    u = [fn_start, ala.copy(), f0a.copy()]
+    nu = 4 if p.cap else 3
+
+    def unpack(v):
+        fn_u = v[..., 0]
+        al_u = v[..., 1:3]
+        f0_u = v[..., 3] if p.cap else f0a
+        return fn_u, al_u, f0_u
+
+    def pack(fn_u, al_u, f0_u):
+        cols = [fn_u[..., None], al_u] + ([f0_u[..., None]] if p.cap else [])
+        return np.concatenate(cols, axis=-1)
+
+    v = pack(*u)
+    real_args = tuple(_re(a[0]) for a in (fa, fra, ala, f0a, dna, dra))
+    extra = 0
+    prev = np.inf
+    for it in range(p.max_iter):
+        E, _, _ = _return_map(*args, *unpack(v), ab, ad)
+        res = float(np.max(np.abs(_re(E))))
+        # converged, or stalled at the round-off floor just above the tolerance
+        stalled = res <= 1e3 * p.tol and res >= 0.5 * prev
+        prev = res
+        if res <= p.tol or stalled:
+            # the complex-step parts converge with the same contraction: one
+            # more iteration after the real part has converged settles them
+            extra += 1
+            if extra >= 2:
+                break
+        # finite-difference Jacobian on the real part of the first row: it sets the
+        # rate of convergence only, the converged state solves E = 0 exactly
+        v0 = _re(v[0])
+        E0 = _re(E[0])
+        Jm = np.empty((idx.size, nu, nu))
+        for k in range(nu):
+            hk = 1e-7 * np.maximum(np.abs(v0[:, k]), 1e-3 * (p.f_ref if k in (0, 3) else 1.0))
+            vk = v0.copy()
+            vk[:, k] += hk
+            Ek, _, _ = _return_map(p, *real_args, *unpack(vk), ab, ad)
+            Jm[:, :, k] = (Ek - E0) / hk[:, None]
+        try:
+            dv = np.linalg.solve(Jm[None].astype(E.dtype), -E[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            raise ContactFailure("singular local Jacobian in the contact return") from None
+        # damp steps that would take a normal force (or cap) below a fifth of itself
+        step = np.ones(idx.size)
+        for k in ((0, 3) if p.cap else (0,)):
+            cur, d = _re(v[0, :, k]), _re(dv[0, :, k])
+            step = np.minimum(step, np.where(cur + d <= 0.2 * cur, 0.8 * cur / np.maximum(-d, 1e-300), 1.0))
+        v = v + step[None, :, None] * dv
+    else:
+        raise ContactFailure(f"contact return did not converge in {p.max_iter} iterations")
+    fn_u, al_u, f0_u = unpack(v)
+    E, fr_u, lam = _return_map(*args, fn_u, al_u, f0_u, ab, ad)
+    if np.any(_re(lam[0]) < -1e-12):
+        # a negative multiplier means the return left the plastic branch
+        raise ContactFailure("negative plastic multiplier in the contact return")
+    fn_o, fr_o, al_o, f0_o = fn_t.copy(), fr_t.copy(), al.copy(), fn0.copy()
+    fn_o[:, idx], fr_o[:, idx], al_o[:, idx], f0_o[:, idx] = fn_u, fr_u, al_u, f0_u
+    return fn_o, fr_o, al_o, f0_o
+
+
+@dataclass
+class ContactInfo:
+    n_plastic: int = 0
+    n_open: int = 0
+    substeps: int = 0
+
+
+def integrate(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad: float):
+    """Integrate the displacement increment ``dd`` (B, N, 3) in local (n, s, t)
+    components from the committed state (arrays with a leading batch axis B;
+    decisions follow the first batch row).  Returns (fn, fr, al, fn0, info)."""
+    info = ContactInfo()
+    n = max(1, int(p.substeps))
+    dn, dr = dd[..., 0] / n, dd[..., 1:3] / n
+    for _ in range(n):
+        fn, fr, al, fn0 = _integrate_once(p, fn, fr, al, fn0, dn, dr, ab, ad, info)
+        info.substeps += 1
+    return fn, fr, al, fn0, info
+
+
+def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad: float):
+    """Integrate real arrays (N, ...) and return the new state and the algorithmic
+    tangent K (N, 3, 3) = d f_local / d delta_local by complex-step differentiation."""
+    N = fn.shape[0]
+    h = COMPLEX_STEP
+    B = 4
+    ddb = np.array(np.broadcast_to(dd, (B, N, 3)), dtype=complex)
+    for k in range(3):
+        ddb[k + 1, :, k] += 1j * h
+    rep = lambda a: np.array(np.broadcast_to(a, (B,) + a.shape), dtype=complex)  # noqa: E731
+    fnb, frb, alb, f0b, info = integrate(p, rep(fn), rep(fr), rep(al), rep(fn0), ddb, ab, ad)
+    K = np.empty((N, 3, 3))
+    for k in range(3):
+        K[:, 0, k] = fnb[k + 1].imag / h
+        K[:, 1:3, k] = frb[k + 1].imag / h
+    return fnb[0].real, frb[0].real, alb[0].real, f0b[0].real, K, info

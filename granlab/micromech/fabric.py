@@ -1,0 +1,52 @@
+"""Inherent fabric (paper Eq. 1, Chang & Misra 1990), its rotation by the loading
+angle omega, contact densities, fabric tensor and the contact geometry.
+
+Axis 1 is the deposition direction of the unrotated fabric.  A test loaded at an
+angle omega to the deposition direction is modelled by rotating the fabric by
+omega about axis 3 (x1 towards x2) while the load stays on axis 1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def fabric_tensor_F(a20: float, a22: float = 0.0, b22: float = 0.0) -> np.ndarray:
+    """The deviatoric fabric tensor F of paper Eq. 1."""
+    return np.array(
+        [
+            [a20, 0.0, 0.0],
+            [0.0, -a20 / 2 + 3 * a22, 3 * b22],
+            [0.0, 3 * b22, -a20 / 2 - 3 * a22],
+        ]
+    )
+
+
+def rotation_about_x3(omega_deg: float) -> np.ndarray:
+    c, s = np.cos(np.radians(omega_deg)), np.sin(np.radians(omega_deg))
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def rotated_F(a20: float, a22: float, b22: float, omega_deg: float) -> np.ndarray:
+    R = rotation_about_x3(omega_deg)
+    return R @ fabric_tensor_F(a20, a22, b22) @ R.T
+
+
+def densities(w: np.ndarray, n: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """Contact densities w'_a = w_a (1 + F:n_a n_a)."""
+    return w * (1.0 + np.einsum("ai,ij,aj->a", n, F, n))
+
+
+def fabric_A(wp: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """Fabric tensor A = sum_a w'_a n_a (x) n_a."""
+    return np.einsum("a,ai,aj->ij", wp, n, n)
+
+
+def coordination_number(e: float, c0: float = 13.28, c1: float = 8.0) -> float:
+    """n_c(e) = c0 - c1 e (the CH papers' relation)."""
+    return c0 - c1 * e
+
+
+def contacts_per_volume(e: float, d50: float, c0: float = 13.28, c1: float = 8.0) -> float:
+    """N/V = 3 n_c / (pi d50^3 (1 + e))  [1/mm^3]."""
+    return 3.0 * coordination_number(e, c0, c1) / (np.pi * d50**3 * (1.0 + e))

@@ -1,0 +1,178 @@
+"""Macro-micro coupling of the CH model (model.md section 3) for one strain increment.
+
+Unknowns: local contact displacement increments dd (N, 3) and the stress increment
+dsig (6).  Equations, solved together by Newton with the algorithmic contact
+tangents (the bordered, saddle-point system of 3N + 6 unknowns):
+
+    R_c[a] = f_a(dd_a) - c Q_a L_a (sigma + dsig) = 0      (static localization)
+    R_k    = sum_a G_a dd_a - d_eps = 0                   (kinematic best fit)
+
+with c = V / (N l).  The bordered matrix is factorised whole, so a contact whose
+tangent is singular (plastic modulus through zero at its peak) or indefinite
+(softening) needs no special case: only the full system must be regular.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+import os
+_DEBUG = bool(os.environ.get("GRANLAB_DEBUG"))
+from .contact import ContactFailure, ContactParams, integrate_with_tangent
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """Geometric operators of a direction rule with a fabric (c = 1 forms)."""
+
+    L: np.ndarray  # (N, 3, 6): dsig (Voigt) -> local contact force, per unit c
+    G: np.ndarray  # (N, 6, 3): local contact displacement -> strain (Voigt, tensor shear)
+    A_glob: np.ndarray  # (N, 3, 6) the same L in global components (for averaging)
+    n: np.ndarray
+    Q: np.ndarray
+    wp: np.ndarray
+    l: float
+
+
+def build_coupling(n: np.ndarray, Q: np.ndarray, wp: np.ndarray, Ainv: np.ndarray, l: float) -> Coupling:
+    b = n @ Ainv.T  # b_a = A^-1 n_a
+    N = n.shape[0]
+    Lg = np.zeros((N, 3, 6))
+    b1, b2, b3 = b[:, 0], b[:, 1], b[:, 2]
+    # f_j = sigma_jk b_k with Voigt (11, 22, 33, 23, 13, 12)
+    Lg[:, 0, 0], Lg[:, 0, 4], Lg[:, 0, 5] = b1, b3, b2
+    Lg[:, 1, 1], Lg[:, 1, 3], Lg[:, 1, 5] = b2, b3, b1
+    Lg[:, 2, 2], Lg[:, 2, 3], Lg[:, 2, 4] = b3, b2, b1
+    Gg = np.zeros((N, 6, 3))
+    # eps_ij = (1/l) sum w' sym(b_i d_j)
+    Gg[:, 0, 0], Gg[:, 1, 1], Gg[:, 2, 2] = b1, b2, b3
+    Gg[:, 3, 1], Gg[:, 3, 2] = b3 / 2, b2 / 2
+    Gg[:, 4, 0], Gg[:, 4, 2] = b3 / 2, b1 / 2
+    Gg[:, 5, 0], Gg[:, 5, 1] = b2 / 2, b1 / 2
+    Gg *= (wp / l)[:, None, None]
+    Lloc = np.einsum("aij,ajk->aik", Q, Lg)
+    Gloc = np.einsum("aij,akj->aik", Gg, Q)
+    return Coupling(Lloc, Gloc, Lg, n, Q, wp, l)
+
+
+def average_stress(cp: Coupling, NV: float, f_loc: np.ndarray) -> np.ndarray:
+    """sigma_ij = (N/V) l sum_a w'_a sym(n_i f_j) in Voigt form."""
+    fg = np.einsum("aji,aj->ai", cp.Q, f_loc)  # global force vectors
+    t = NV * cp.l * np.einsum("a,ai,aj->ij", cp.wp, cp.n, fg)
+    t = 0.5 * (t + t.T)
+    return np.array([t[0, 0], t[1, 1], t[2, 2], t[1, 2], t[0, 2], t[0, 1]])
+
+
+@dataclass
+class SolveInfo:
+    converged: bool
+    iterations: int
+    residual: float
+    substeps: int
+    n_plastic: int
+    reason: str = ""
+
+
+class IncrementFailure(RuntimeError):
+    def __init__(self, reason: str, info: SolveInfo):
+        super().__init__(reason)
+        self.reason = reason
+        self.info = info
+
+
+def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.ndarray,
+                    fn, fr, al, fn0, deps: np.ndarray, dd0: np.ndarray, ab: float, ad: float,
+                    tol: float, max_iter: int):
+    """Solve one strain increment.  Returns (dsig, dd, (fn, fr, al, fn0), D, S, info)."""
+    N = fn.shape[0]
+    n3 = 3 * N
+    fscale = float(np.mean(fn))
+    escale = max(float(np.max(np.abs(deps))), 1e-14)
+    rows = np.arange(n3).reshape(N, 3)
+    bi = np.repeat(rows, 3, axis=1).ravel()
+    bj = np.tile(rows, (1, 3)).ravel()
+    Lc = c * cp.L  # (N, 3, 6)
+
+    def evaluate(dd):
+        out = integrate_with_tangent(cparams, fn, fr, al, fn0, dd, ab, ad)
+        return out
+
+    def residual(dd, dsig, contact):
+        f = np.concatenate([contact[0][:, None], contact[1]], axis=1)
+        Rc = f - np.einsum("aij,j->ai", Lc, sigma + dsig)
+        Rk = np.einsum("aij,aj->i", cp.G, dd) - deps
+        merit = max(float(np.max(np.abs(Rc))) / fscale, float(np.max(np.abs(Rk))) / escale)
+        return Rc, Rk, merit
+
+    total_sub = 0
+    try:
+        contact = evaluate(dd0)
+    except ContactFailure as exc:
+        raise IncrementFailure(f"contact law failed at the predictor: {exc}",
+                               SolveInfo(False, 0, np.inf, 0, 0, str(exc))) from None
+    dd = dd0
+    f0 = np.concatenate([contact[0][:, None], contact[1]], axis=1)
+    dsig = average_stress(cp, 1.0 / (c * cp.l), f0) - sigma
+    Rc, Rk, merit = residual(dd, dsig, contact)
+    total_sub += contact[5].substeps
+    it = 0
+    J = np.zeros((n3 + 6, n3 + 6))
+    while True:
+        K = contact[4]
+        J[:n3, :n3] = 0.0
+        J[bi, bj] = K.reshape(N, 9).ravel()
+        J[:n3, n3:] = -Lc.reshape(n3, 6)
+        J[n3:, :n3] = np.transpose(cp.G, (1, 0, 2)).reshape(6, n3)
+        if merit <= tol:
+            break
+        if it >= max_iter:
+            info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
+                             f"no convergence in {max_iter} iterations (residual {merit:.2e})")
+            raise IncrementFailure(info.reason, info)
+        rhs = -np.concatenate([Rc.ravel(), Rk])
+        try:
+            dx = np.linalg.solve(J, rhs)
+        except np.linalg.LinAlgError:
+            info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
+                             "singular bordered system")
+            raise IncrementFailure(info.reason, info) from None
+        it += 1
+        step = 1.0
+        for _ls in range(8):
+            dd_t = dd + step * dx[:n3].reshape(N, 3)
+            ds_t = dsig + step * dx[n3:]
+            try:
+                ct = evaluate(dd_t)
+            except ContactFailure as exc:
+                if _DEBUG:
+                    print("  contact failure", exc, "step", step)
+                step *= 0.5
+                continue
+            total_sub += ct[5].substeps
+            Rc_t, Rk_t, m_t = residual(dd_t, ds_t, ct)
+            if m_t < merit or m_t <= tol or _ls == 7:
+                break
+            step *= 0.5
+        else:
+            info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
+                             "contact law failed along the Newton direction")
+            raise IncrementFailure(info.reason, info)
+        dd, dsig, contact, Rc, Rk, merit = dd_t, ds_t, ct, Rc_t, Rk_t, m_t
+        if _DEBUG: print("  newton", it, "merit", merit, "step", step, "npl", ct[5].n_plastic)
+    if not np.isfinite(merit):
+        info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "non-finite residual")
+        raise IncrementFailure(info.reason, info)
+    rhs = np.zeros((n3 + 6, 6))
+    rhs[n3:] = np.eye(6)
+    try:
+        Y = sla.lu_solve(sla.lu_factor(J, check_finite=False), rhs, check_finite=False)
+    except (np.linalg.LinAlgError, ValueError):
+        info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "singular tangent")
+        raise IncrementFailure(info.reason, info) from None
+    D = Y[n3:]
+    S = Y[:n3]
+    info = SolveInfo(True, it, merit, total_sub, contact[5].n_plastic)
+    return dsig, dd, contact[:4], D, S, info

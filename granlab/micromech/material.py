@@ -1,0 +1,184 @@
+"""The CH material point: parameters + numerics -> update(state, d_eps).
+
+Public API::
+
+    mat = Material.from_params(kn0=417, ne=0.04, krR=0.26, phi_c=31.3, e_ref=1.2,
+                               lam=0.43, xi=0.15, nb=1.31, nd=2.58, A_d=0.66, h=5.34,
+                               d50=1.3)
+    st = mat.initial_state(sigma0_kPa, e0)            # Voigt or 3x3, kPa
+    sigma, st, D, info = mat.update(st, d_eps)        # sigma in kPa, D in kPa
+
+Inside, stresses are MPa, forces N, lengths mm; the API speaks kPa.
+Nothing here mutates its inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from . import directions as dirs
+from . import fabric as fab
+from .contact import ContactParams
+from .homogenize import Coupling, IncrementFailure, SolveInfo, build_coupling, solve_increment
+from .state import State
+from .voigt import to_voigt
+
+KPA = 1e-3  # MPa per kPa
+
+
+class MaterialError(ValueError):
+    """Parameters or a state the model cannot represent (message names what and why)."""
+
+
+@dataclass(frozen=True)
+class MaterialParams:
+    """Model parameters in user units (see model.md section 5)."""
+
+    kn0: float  # N/mm
+    ne: float
+    krR: float
+    phi_c: float  # degrees
+    e_ref: float
+    lam: float
+    xi: float
+    nb: float
+    nd: float
+    A_d: float
+    h: float
+    d50: float  # mm
+    a20: float = 0.0
+    a22: float = 0.0
+    b22: float = 0.0
+    m: float = 0.01
+    V: float = 1000.0
+    X: float = 0.0
+    p_ref_kPa: float = 100.0
+    coordination: tuple[float, float] = (13.28, 8.0)  # n_c = c0 - c1 e
+    cap: bool = False
+    n_cap: float = 20.0
+    rho_c: float = 0.01
+    ocr: float = 2.0
+    floor_ratio: float = 1e-4  # f_floor / f_ref
+
+
+@dataclass(frozen=True)
+class Numerics:
+    rule: str = "bazant_oh_37"
+    contact_tol: float = 1e-11
+    contact_substeps: int = 1
+    equilibrium_tol: float = 1e-9
+    max_iterations: int = 30
+
+
+@dataclass(frozen=True)
+class Material:
+    params: MaterialParams
+    numerics: Numerics
+    omega: float
+    rule: dirs.DirectionRule = field(repr=False)
+    wp: np.ndarray = field(repr=False)
+    A: np.ndarray = field(repr=False)
+    coupling: Coupling = field(repr=False)
+    contact: ContactParams = field(repr=False)
+
+    # ----------------------------------------------------------------- build
+    @classmethod
+    def from_params(cls, omega: float = 0.0, numerics: Numerics | None = None, **kw) -> "Material":
+        params = MaterialParams(**kw)
+        numerics = numerics or Numerics()
+        rule = dirs.get_rule(numerics.rule)
+        F = fab.rotated_F(params.a20, params.a22, params.b22, omega)
+        wp = fab.densities(rule.w, rule.n, F)
+        if np.any(wp <= 0):
+            raise MaterialError(
+                f"fabric (a20={params.a20}, a22={params.a22}, b22={params.b22}) gives a non-positive "
+                f"contact density on rule {rule.name} (min 1 + F:nn = {np.min(wp / rule.w):.3f}); "
+                "allowed: 1 + F:nn > 0 for every direction")
+        A = fab.fabric_A(wp, rule.n)
+        Q = dirs.local_frames(rule.n)
+        cp = build_coupling(rule.n, Q, wp, np.linalg.inv(A), params.d50)
+        f_ref = params.p_ref_kPa * KPA * params.d50**2
+        cparams = ContactParams(
+            kn0=params.kn0, ne=params.ne, krR=params.krR, f_ref=f_ref,
+            f_floor=params.floor_ratio * f_ref, m=params.m, A_d=params.A_d, h=params.h,
+            V=params.V, X=params.X, l=params.d50, cap=params.cap, n_cap=params.n_cap,
+            rho_c=params.rho_c, tol=numerics.contact_tol, substeps=numerics.contact_substeps)
+        return cls(params, numerics, float(omega), rule, wp, A, cp, cparams)
+
+    def with_numerics(self, **kw) -> "Material":
+        return Material.from_params(omega=self.omega, numerics=replace(self.numerics, **kw),
+                                    **self.params.__dict__)
+
+    # ------------------------------------------------------------- geometry
+    def contacts_per_volume(self, e: float) -> float:
+        c0, c1 = self.params.coordination
+        return fab.contacts_per_volume(e, self.params.d50, c0, c1)
+
+    def critical_void_ratio(self, p_kPa: float) -> float:
+        p = self.params
+        return p.e_ref * np.exp(-p.lam * (max(p_kPa, 0.0) / p.p_ref_kPa) ** p.xi)
+
+    def bounds(self, e: float, p_kPa: float) -> tuple[float, float]:
+        """(alpha_c^b, alpha_c^d) of paper Eq. 6 at void ratio e and mean stress p."""
+        p = self.params
+        acc = np.tan(np.radians(p.phi_c)) - p.m
+        ec = self.critical_void_ratio(p_kPa)
+        return acc * (ec / e) ** p.nb, acc * (e / ec) ** p.nd
+
+    def _check_e(self, e: float) -> None:
+        c0, c1 = self.params.coordination
+        if not e > 0:
+            raise MaterialError(f"void ratio e = {e:.4g} must be > 0")
+        if c0 - c1 * e <= 0:
+            raise MaterialError(
+                f"void ratio e = {e:.4g} gives a coordination number n_c = {c0 - c1 * e:.3g} <= 0; "
+                f"allowed: e < {c0 / c1:.3f}")
+
+    # ---------------------------------------------------------------- state
+    def initial_state(self, sigma0_kPa, e0: float) -> State:
+        """Contact forces by static localization of sigma0; back-ratios at the
+        centre of their yield surfaces (alpha = eta)."""
+        s = np.asarray(sigma0_kPa, dtype=float)
+        sig = (to_voigt(s) if s.shape == (3, 3) else s.copy()) * KPA
+        self._check_e(e0)
+        c = 1.0 / (self.contacts_per_volume(e0) * self.params.d50)
+        f = np.einsum("aij,j->ai", c * self.coupling.L, sig)
+        fn, fr = f[:, 0], f[:, 1:3]
+        if np.any(fn <= self.contact.f_floor):
+            raise MaterialError("initial stress puts a contact in tension (f_n <= 0): "
+                                "the stress must be compressive in every contact direction")
+        al = fr / fn[:, None]
+        fn0 = self.params.ocr * fn if self.params.cap else np.full_like(fn, np.inf)
+        N = fn.size
+        return State(sig, e0, fn, fr, al, fn0, np.zeros((N, 3)), np.zeros(6), np.zeros((3 * N, 6)))
+
+    # --------------------------------------------------------------- update
+    def update(self, state: State, d_eps):
+        """Integrate the strain increment d_eps (Voigt, tensor shear, compression
+        positive).  Returns (sigma_kPa, new_state, D_kPa (6x6), info) or raises
+        IncrementFailure."""
+        deps = np.asarray(d_eps, dtype=float)
+        e = state.e
+        p_kPa = float(np.sum(state.sigma[:3])) / 3.0 / KPA
+        NV = self.contacts_per_volume(e)
+        c = 1.0 / (NV * self.params.d50)
+        ab, ad = self.bounds(e, p_kPa)
+        N = state.fn.size
+        dd0 = (state.dd_last.reshape(-1) + state.S_last @ (deps - state.deps_last)).reshape(N, 3)
+        fn0 = state.fn0
+        dsig, dd, (fn, fr, al, f0), D, S, info = solve_increment(
+            self.coupling, self.contact, c, state.sigma, state.fn, state.fr, state.al, fn0,
+            deps, dd0, ab, ad, self.numerics.equilibrium_tol, self.numerics.max_iterations)
+        e_new = e - (1.0 + e) * float(np.sum(deps[:3]))
+        try:
+            self._check_e(e_new)
+        except MaterialError as exc:
+            raise IncrementFailure(str(exc), info) from None
+        sig = state.sigma + dsig
+        new = State(sig, e_new, fn, fr, al, f0 if self.params.cap else fn0, dd, deps, S)
+        return sig / KPA, new, D / KPA, info
+
+
+__all__ = ["Material", "MaterialParams", "Numerics", "MaterialError", "IncrementFailure", "SolveInfo"]

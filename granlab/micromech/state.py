@@ -1,0 +1,43 @@
+"""The material-point state as plain read-only arrays in a frozen container."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+
+def _freeze(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, dtype=float, copy=True)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class State:
+    """Committed state of one material point (internal units: MPa, N, mm).
+
+    sigma : (6,) effective stress, Voigt (11, 22, 33, 23, 13, 12), compression positive
+    e     : void ratio
+    fn    : (N,) normal contact forces;  fr : (N, 2) tangential forces (local s, t)
+    al    : (N, 2) back-ratios alpha;    fn0 : (N,) cap sizes (cap off: unused)
+    dd_last, deps_last, S_last : the last converged increment (contact displacements,
+        strain) and d(delta)/d(eps) there; used only to predict the next increment.
+    """
+
+    sigma: np.ndarray
+    e: float
+    fn: np.ndarray
+    fr: np.ndarray
+    al: np.ndarray
+    fn0: np.ndarray
+    dd_last: np.ndarray
+    deps_last: np.ndarray
+    S_last: np.ndarray
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, np.ndarray):
+                object.__setattr__(self, f.name, _freeze(v))
+        object.__setattr__(self, "e", float(self.e))

@@ -1,0 +1,47 @@
+"""Voigt conventions, written once.
+
+Order (11, 22, 33, 23, 13, 12); strains carry tensor (not engineering) shear
+components; compression positive for stress and strain (soil mechanics).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+VOIGT = ((0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1))
+ONE = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+# weights that turn a tensor-shear Voigt dot product into the full double contraction
+DOUBLE = np.array([1.0, 1.0, 1.0, 2.0, 2.0, 2.0])
+
+
+def to_tensor(v: np.ndarray) -> np.ndarray:
+    v = np.asarray(v)
+    return np.array([[v[0], v[5], v[4]], [v[5], v[1], v[3]], [v[4], v[3], v[2]]])
+
+
+def to_voigt(t: np.ndarray) -> np.ndarray:
+    t = np.asarray(t)
+    return np.array([t[0, 0], t[1, 1], t[2, 2], t[1, 2], t[0, 2], t[0, 1]])
+
+
+def mean(v: np.ndarray) -> float:
+    return float(v[0] + v[1] + v[2]) / 3.0
+
+
+def deviatoric_norm(v: np.ndarray) -> float:
+    """sqrt(s:s) of the deviator of a Voigt tensor."""
+    s = np.asarray(v, dtype=float) - mean(v) * ONE
+    return float(np.sqrt(np.sum(DOUBLE * s * s)))
+
+
+def q_invariant(sig: np.ndarray) -> float:
+    """q = sqrt(3/2 s:s), signed by sigma_11 - (sigma_22 + sigma_33)/2 (negative in
+    triaxial extension; equals sigma_a - sigma_r for triaxial states)."""
+    q = np.sqrt(1.5) * deviatoric_norm(sig)
+    return float(q if sig[0] - 0.5 * (sig[1] + sig[2]) >= 0 else -q)
+
+
+def eps_q_invariant(eps: np.ndarray) -> float:
+    """eps_q = sqrt(2/3 e:e), signed like q (equals 2/3 (eps_a - eps_r) in triaxial)."""
+    g = np.sqrt(2.0 / 3.0) * deviatoric_norm(eps)
+    return float(g if eps[0] - 0.5 * (eps[1] + eps[2]) >= 0 else -g)
