@@ -71,6 +71,10 @@ class SandParameters(_Strict):
     p_ref_kPa: float = Field(100.0, gt=0, description="p_ref: reference stress of Eq. 7 and f_ref = p_ref d50^2 [kPa] (granlab choice)")
     coordination: Coordination = Coordination()
     cap: Cap = Cap()
+    hardening_scale: Literal["kn_over_fn", "none"] = Field(
+        "kn_over_fn", description="h_eff = h k_n/f_n (granlab choice, model.md section 4) or h_eff = h [1/mm] ('none')")
+    dilatancy_form: Literal["e_over_ec", "paper"] = Field(
+        "e_over_ec", description="alpha_c^d = alpha_c^c (e/e_c)^n_d (granlab choice) or (e_c/e)^n_d as printed ('paper')")
 
 
 class Sand(_Strict):
@@ -86,7 +90,7 @@ class NumericsConfig(_Strict):
     d_eps: float = Field(5e-4, gt=0, le=0.05, description="strain increment of strain-driven steps [-], range (0, 0.05]")
     d_p_kPa: float = Field(10.0, gt=0, description="mean-stress increment of isotropic steps [kPa]")
     equilibrium_tol: float = Field(1e-9, gt=0, le=1e-3, description="material Newton: max |R| / mean f_n, range (0, 1e-3]")
-    control_tol: float = Field(1e-8, gt=0, le=1e-3, description="mixed control: residual relative to p, range (0, 1e-3]")
+    control_tol: float = Field(1e-6, gt=0, le=1e-3, description="mixed control: residual relative to p, range (0, 1e-3]")
     contact_tol: float = Field(1e-11, gt=0, le=1e-6, description="contact return: scaled residual, range (0, 1e-6]")
     contact_substeps: int = Field(1, ge=1, le=1000, description="equal sub-increments of each contact return, range [1, 1000]")
     max_cutbacks: int = Field(12, ge=0, le=40, description="halvings of an increment before giving up, range [0, 40]")

@@ -52,7 +52,7 @@ def sand_kwargs(sand: C.Sand, fabric: C.Fabric) -> dict:
         xi=sp.xi, nb=sp.n_b, nd=sp.n_d, A_d=sp.A_d, h=sp.h, d50=sp.d50_mm, a20=fabric.a20, a22=fabric.a22,
         b22=fabric.b22, m=sp.m, V=sp.V, X=sp.X, p_ref_kPa=sp.p_ref_kPa,
         coordination=(sp.coordination.c0, sp.coordination.c1), cap=sp.cap.enabled, n_cap=sp.cap.n,
-        rho_c=sp.cap.rho_c, ocr=sp.cap.ocr)
+        rho_c=sp.cap.rho_c, ocr=sp.cap.ocr, hardening_scale=sp.hardening_scale, dilatancy_form=sp.dilatancy_form)
 
 
 def build_material(cfg: C.Config, test: C.TestConfig) -> Material:

@@ -45,7 +45,8 @@ class ContactParams:
     f_floor: float  # N, floor force for the stiffness law
     m: float  # yield surface opening
     A_d: float  # dilatancy constant
-    h: float  # hardening constant (scaled by k_n / f_n)
+    h: float  # hardening constant
+    h_scaled: bool = True  # h_eff = h k_n / f_n (model.md choice) or h_eff = h [1/mm]
     V: float  # flow-rule exponent
     X: float  # flow-rule constant
     l: float  # mm, branch length
@@ -183,7 +184,7 @@ def _return_map(p: ContactParams, fn_a, fr_a, al_a, f0_a, dn, dr, fn, al, f0, ab
     lam = (rho - rs * fn) / (kr * rs)
     Rn = p.A_d * (ad - _dot2(al, s)) * rs + np.exp(-p.V * rs)
     kn = normal_stiffness(p, fn)
-    H = p.h * kn / fn * rs
+    H = (p.h * kn / fn if p.h_scaled else p.h) * rs
     E1 = (dphi - (dn - lam * Rn)) * (normal_stiffness(p, fn_a) / fn_a)
     E2 = al - al_a - (lam * H)[..., None] * (ab * s - al)
     out = [E1, E2[..., 0], E2[..., 1]]

@@ -61,6 +61,8 @@ class MaterialParams:
     rho_c: float = 0.01
     ocr: float = 2.0
     floor_ratio: float = 1e-4  # f_floor / f_ref
+    hardening_scale: str = "kn_over_fn"  # or "none"
+    dilatancy_form: str = "e_over_ec"  # alpha_c^d = alpha_c^c (e/e_c)^n_d; "paper": (e_c/e)^n_d
 
 
 @dataclass(frozen=True)
@@ -103,7 +105,7 @@ class Material:
         cparams = ContactParams(
             kn0=params.kn0, ne=params.ne, krR=params.krR, f_ref=f_ref,
             f_floor=params.floor_ratio * f_ref, m=params.m, A_d=params.A_d, h=params.h,
-            V=params.V, X=params.X, l=params.d50, cap=params.cap, n_cap=params.n_cap,
+            V=params.V, X=params.X, l=params.d50, h_scaled=params.hardening_scale == "kn_over_fn", cap=params.cap, n_cap=params.n_cap,
             rho_c=params.rho_c, tol=numerics.contact_tol, substeps=numerics.contact_substeps)
         return cls(params, numerics, float(omega), rule, wp, A, cp, cparams)
 
@@ -125,7 +127,8 @@ class Material:
         p = self.params
         acc = np.tan(np.radians(p.phi_c)) - p.m
         ec = self.critical_void_ratio(p_kPa)
-        return acc * (ec / e) ** p.nb, acc * (e / ec) ** p.nd
+        ad = acc * ((e / ec) ** p.nd if p.dilatancy_form == "e_over_ec" else (ec / e) ** p.nd)
+        return acc * (ec / e) ** p.nb, ad
 
     def _check_e(self, e: float) -> None:
         c0, c1 = self.params.coordination

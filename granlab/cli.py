@@ -1,0 +1,117 @@
+"""The granlab command line (typer): thin adapters that parse, validate, call, write."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+import yaml
+
+from . import __version__
+from . import config as C
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="granlab: element tests with the CH micromechanical sand model (SANISAND-type contact law).\n\n"
+         "Stresses in kPa, strains dimensionless, compression positive.",
+)
+
+EXIT_BAD_INPUT = 2
+EXIT_SIM_FAILED = 1
+
+
+def _fail(msg: str, code: int = EXIT_BAD_INPUT):
+    typer.echo(msg, err=True)
+    raise typer.Exit(code)
+
+
+def _load(path: Path) -> C.Config:
+    try:
+        return C.load_config(path)
+    except C.ConfigError as exc:
+        _fail(str(exc))
+
+
+def _version(value: bool):
+    if value:
+        typer.echo(f"granlab {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                      help="Print the version and exit.")):
+    """granlab command line."""
+
+
+@app.command()
+def run(
+    config: Path = typer.Argument(..., help="YAML config: sand, numerics and tests."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                       help="Output folder [default: outputs/<config name>]."),
+    test: Optional[list[str]] = typer.Option(None, "--test", "-t", help="Run only these tests (repeatable)."),
+):
+    """Run every test of CONFIG; write one CSV per test and summary.json, print a table.
+
+    Exit code 0 when every test completed, 1 when a test stopped early (its CSV is
+    kept and marked INCOMPLETE), 2 for bad input (nothing is written)."""
+    from .driver import run_test
+    from .io import summarize, write_csv, write_summary
+
+    cfg = _load(config)
+    tests = cfg.tests
+    if test:
+        names = {t.name for t in tests}
+        unknown = [t for t in test if t not in names]
+        if unknown:
+            _fail(f"{config}: --test: unknown test(s) {', '.join(unknown)}; allowed: {', '.join(sorted(names))}")
+        tests = [t for t in tests if t.name in test]
+    out = out or Path("outputs") / config.stem
+    out.mkdir(parents=True, exist_ok=True)
+    results = []
+    for t in tests:
+        res = run_test(cfg, t)
+        write_csv(res, out / f"{t.name}.csv")
+        results.append(res)
+        if not res.completed:
+            typer.echo(f"{t.name}: {res.reason}", err=True)
+    write_summary(cfg, results, out)
+    _print_table([summarize(r) for r in results])
+    typer.echo(f"results in {out}/")
+    if not all(r.completed for r in results):
+        raise typer.Exit(EXIT_SIM_FAILED)
+
+
+def _print_table(rows: list[dict]) -> None:
+    head = f"{'test':<24} {'status':<10} {'q_peak_kPa':>11} {'eps_a@peak':>10} {'q/p_end':>8} {'e_end':>7} {'time_s':>7}"
+    typer.echo(head)
+    typer.echo("-" * len(head))
+
+    def f(v, fmt):
+        return format(v, fmt) if isinstance(v, (int, float)) else "-"
+
+    for r in rows:
+        typer.echo(f"{r['name']:<24} {r['status']:<10} {f(r.get('peak_q_kPa'), '11.1f')} "
+                   f"{f(r.get('eps_a_at_peak'), '10.4f')} {f(r.get('final_eta'), '8.3f')} "
+                   f"{f(r.get('final_e'), '7.4f')} {f(r.get('run_time_s'), '7.2f')}")
+
+
+@app.command()
+def check(config: Path = typer.Argument(..., help="YAML config to validate.")):
+    """Validate CONFIG (schema and physics) without running it."""
+    cfg = _load(config)
+    typer.echo(f"{config}: OK: sand '{cfg.sand.name}', {len(cfg.tests)} test(s), rule {cfg.numerics.rule}")
+
+
+@app.command()
+def convert(config: Path = typer.Argument(..., help="YAML config to expand.")):
+    """Print CONFIG in canonical form: the sand inlined and every default spelled out."""
+    cfg = _load(config)
+    yaml.safe_dump(C.canonical(cfg), sys.stdout, sort_keys=False)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    app()
