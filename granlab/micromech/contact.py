@@ -46,10 +46,10 @@ class ContactParams:
     m: float  # yield surface opening
     A_d: float  # dilatancy constant
     h: float  # hardening constant
-    h_scaled: bool = True  # h_eff = h k_n / f_n (model.md choice) or h_eff = h [1/mm]
     V: float  # flow-rule exponent
     X: float  # flow-rule constant
     l: float  # mm, branch length
+    h_scaled: bool = True  # h_eff = h k_n / f_n (model.md choice) or h_eff = h [1/mm]
     cap: bool = False
     n_cap: float = 20.0  # cap shape exponent n
     rho_c: float = 0.01  # cap hardening: df_n0 = f_n0 <ddelta_n^p> / (rho_c l)
