@@ -56,23 +56,40 @@ def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess:
         deps = np.linalg.lstsq(J, r.b, rcond=None)[0]
     inner = 0
     prev = np.inf
+    base = None  # last evaluated strain increment, for backtracking
+    delta = None
+    size = max(float(np.max(np.abs(deps))), 1e-12)
     for it in range(1, max_iter + 1):
-        try:
-            sig, new, D, info = material.update(state, deps)
-        except IncrementFailure as exc:
-            raise ControlFailure(f"material point: {exc.reason}") from None
+        for _bt in range(6):
+            try:
+                sig, new, D, info = material.update(state, deps)
+                break
+            except IncrementFailure as exc:
+                if base is None:
+                    raise ControlFailure(f"material point: {exc.reason}") from None
+                # the material could not follow the Newton correction: shorten it
+                delta = 0.5 * delta
+                deps = base + delta
+        else:
+            raise ControlFailure("material point failed along the mixed-control correction")
         inner += info.iterations
         res = r.M @ (sig - sigma_kPa) + r.N @ deps - r.b
         cres = float(np.max(np.abs(res) / scale))
         if cres <= tol:
             return deps, sig, new, D, ControlInfo(it, inner, info.residual, cres)
-        if it > 3 and cres > 0.5 * prev:
+        if it > 4 and cres > 0.5 * prev:
             raise ControlFailure(f"mixed control stalled (residual {cres:.2e})")
         prev = cres
         J = r.M @ D + r.N
         try:
-            deps = deps - np.linalg.solve(J, res)
+            delta = -np.linalg.solve(J, res)
         except np.linalg.LinAlgError:
             raise ControlFailure("singular mixed-control Jacobian M D + N (the prescribed "
                                  "stress path cannot be followed here)") from None
+        # trust region: a correction is never larger than a few increments
+        dmax = float(np.max(np.abs(delta)))
+        if dmax > 4.0 * size:
+            delta *= 4.0 * size / dmax
+        base = deps
+        deps = deps + delta
     raise ControlFailure(f"mixed control did not converge in {max_iter} iterations (residual {cres:.2e})")

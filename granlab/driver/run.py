@@ -201,19 +201,30 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                     if (q_new[key] - tv) * ctx.cyc_sign >= 0:
                         events.append(("reverse", key, tv))
                 landed = False
-                for ev, key, tv in events:
-                    dv = q_new[key] - q_old[key]
-                    if abs(q_new[key] - tv) > 1e-9 * max(abs(tv), 1.0) and dv != 0:
-                        theta = float(np.clip((tv - q_old[key]) / dv, 1e-6, 1.0))
+                if events:
+                    ev, key, tv = events[0]
+                    # land on the target by secant iterations on the increment size
+                    h_a, v_a = 0.0, q_old[key]
+                    h_b, v_b = h_try, q_new[key]
+                    for _land in range(6):
+                        if abs(v_b - tv) <= 1e-6 * max(abs(tv), 1.0) or v_b == v_a:
+                            break
+                        h_c = h_a + (tv - v_a) * (h_b - h_a) / (v_b - v_a)
+                        h_c = float(np.clip(h_c, 1e-6 * h_try, h_try))
                         try:
-                            r = P.restriction(step, ctx, h_try * theta)
-                            deps, sig, new, Dn, cinfo = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
-                            h_try *= theta
-                            q_new = quantities(sig, ctx.eps + deps, new.e, ctx)
+                            r = P.restriction(step, ctx, h_c)
+                            sol = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
                         except ControlFailure:
-                            pass  # keep the overshooting increment
+                            break  # keep the best increment found so far
+                        deps, sig, new, Dn, cinfo = sol
+                        q_new = quantities(sig, ctx.eps + deps, new.e, ctx)
+                        v_c = q_new[key]
+                        h_try = h_c
+                        if (v_c - tv) * (v_b - tv) > 0:
+                            h_b, v_b = h_c, v_c
+                        else:
+                            h_a, v_a, h_b, v_b = h_b, v_b, h_c, v_c
                     landed = True
-                    break
                 # commit
                 state, D = new, Dn
                 ctx.sigma, ctx.eps, ctx.e = sig.copy(), ctx.eps + deps, new.e

@@ -233,9 +233,13 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
     real_args = tuple(_re(a[0]) for a in (fa, fra, ala, f0a, dna, dra))
     extra = 0
     prev = np.inf
+    fa_r = _re(fa[0])
     for it in range(p.max_iter):
         E, _, _ = _return_map(*args, *unpack(v), ab, ad)
-        res = float(np.max(np.abs(_re(E))))
+        # a return driven to f_n -> 0 is a contact pulled open: no plastic state
+        # exists; it is handed back as the elastic trial (see below)
+        collapsed = _re(v[0, :, 0]) < 1e-6 * fa_r
+        res = float(np.max(np.where(collapsed[:, None], 0.0, np.abs(_re(E[0])))))
         # converged, or stalled at the round-off floor just above the tolerance
         stalled = res <= 1e3 * p.tol and res >= 0.5 * prev
         prev = res
@@ -256,10 +260,12 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
             vk[:, k] += hk
             Ek, _, _ = _return_map(p, *real_args, *unpack(vk), ab, ad)
             Jm[:, :, k] = (Ek - E0) / hk[:, None]
+        Jm[collapsed] = np.eye(nu)
         try:
             dv = np.linalg.solve(Jm[None].astype(E.dtype), -E[..., None])[..., 0]
         except np.linalg.LinAlgError:
             raise ContactFailure("singular local Jacobian in the contact return") from None
+        dv[:, collapsed] = 0.0
         # damp steps that would take a normal force (or cap) below a fifth of itself
         step = np.ones(idx.size)
         for k in ((0, 3) if p.cap else (0,)):
@@ -267,12 +273,18 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
             step = np.minimum(step, np.where(cur + d <= 0.2 * cur, 0.8 * cur / np.maximum(-d, 1e-300), 1.0))
         v = v + step[None, :, None] * dv
     else:
-        raise ContactFailure(f"contact return did not converge in {p.max_iter} iterations")
+        raise ContactFailure(f"contact return did not converge in {p.max_iter} iterations (residual {res:.2e})")
     fn_u, al_u, f0_u = unpack(v)
     E, fr_u, lam = _return_map(*args, fn_u, al_u, f0_u, ab, ad)
-    if np.any(_re(lam[0]) < -1e-12):
-        # a negative multiplier means the return left the plastic branch
-        raise ContactFailure("negative plastic multiplier in the contact return")
+    # contacts pulled open, or whose return lands on a negative multiplier, keep
+    # the elastic trial (with the floor stiffness of the normal law in tension)
+    keep_trial = collapsed | (_re(lam[0]) < 0)
+    info.n_plastic -= int(np.count_nonzero(keep_trial))
+    kt = keep_trial[None, :]
+    fn_u = np.where(kt, fn_t[:, idx], fn_u)
+    fr_u = np.where(kt[..., None], fr_t[:, idx], fr_u)
+    al_u = np.where(kt[..., None], ala, al_u)
+    f0_u = np.where(kt, f0a, f0_u)
     fn_o, fr_o, al_o, f0_o = fn_t.copy(), fr_t.copy(), al.copy(), fn0.copy()
     fn_o[:, idx], fr_o[:, idx], al_o[:, idx], f0_o[:, idx] = fn_u, fr_u, al_u, f0_u
     return fn_o, fr_o, al_o, f0_o

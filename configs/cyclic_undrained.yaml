@@ -1,0 +1,16 @@
+# Undrained stress-controlled cyclic triaxial test on loose Hostun sand (e0 = 0.85 > e_c(100 kPa) = 0.78) to liquefaction:
+# q reverses at +-25 kPa; the test ends at liquefaction (p < numerics.liquefaction_p_kPa),
+# at 1 % double-amplitude axial strain (cyclic mobility: the sample flows in extension),
+# or after 50 cycles.
+title: "Hostun sand, undrained cyclic triaxial to liquefaction"
+sand: hostun
+numerics: {rule: bazant_oh_37, d_eps: 0.0001, liquefaction_p_kPa: 1.0}
+tests:
+  - name: hostun_cyclic_e0.85_q25
+    initial: {p_kPa: 100, e0: 0.85}
+    steps:
+      - kind: cyclic_triaxial
+        drainage: undrained
+        control: stress
+        amplitude_q_kPa: 25
+        until: {liquefaction: true, eps_a_da: 0.01, cycles: 50}
