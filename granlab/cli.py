@@ -51,7 +51,7 @@ def main(version: bool = typer.Option(False, "--version", callback=_version, is_
 def run(
     config: Path = typer.Argument(..., help="YAML config: sand, numerics and tests."),
     out: Optional[Path] = typer.Option(None, "--out", "-o",
-                                       help="Output folder [default: outputs/<config name>]."),
+                                       help="Output folder (default: outputs/<config name>)."),
     test: Optional[list[str]] = typer.Option(None, "--test", "-t", help="Run only these tests (repeatable)."),
 ):
     """Run every test of CONFIG; write one CSV per test and summary.json, print a table.

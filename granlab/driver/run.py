@@ -251,7 +251,7 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                     else:
                         done = True
                 if until is not None:
-                    if until.cycles is not None and q_now["cycles"] >= until.cycles:
+                    if until.cycles is not None and ctx.reversals // 2 >= until.cycles:
                         done = True
                     if until.eps_a_da is not None and q_now["eps_a_da"] >= until.eps_a_da:
                         done = True

@@ -104,6 +104,9 @@ def lebedev(order: int) -> DirectionRule:
     """SciPy's Lebedev rule of ``order`` folded onto a hemisphere."""
     from scipy.integrate import lebedev_rule
 
+    if order < 5:
+        raise ValueError(f"Lebedev order {order} does not integrate fourth moments (A = I/3 + 2F/15); "
+                         "allowed: order >= 5 with positive weights (5, 7, 9, 11, 15, 17, ...)")
     x, w = lebedev_rule(order)
     x = x.T
     if np.any(w <= 0):

@@ -119,6 +119,7 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
     Rc, Rk, merit = residual(dd, dsig, contact)
     total_sub += contact[5].substeps
     it = 0
+    hist: list[float] = []
     J = np.zeros((n3 + 6, n3 + 6))
     while True:
         K = contact[4]
@@ -128,9 +129,13 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
         J[n3:, :n3] = np.transpose(cp.G, (1, 0, 2)).reshape(6, n3)
         if merit <= tol:
             break
-        if it >= max_iter:
+        hist.append(merit)
+        # a Newton that has stopped contracting (elastic/plastic switching around a
+        # neutral contact) is better cut back by the driver than iterated on
+        stalled = it >= 10 and merit > 0.5 * hist[-6]
+        if it >= max_iter or stalled:
             info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
-                             f"no convergence in {max_iter} iterations (residual {merit:.2e})")
+                             f"no convergence in {it} iterations (residual {merit:.2e})")
             raise IncrementFailure(info.reason, info)
         rhs = -np.concatenate([Rc.ravel(), Rk])
         try:

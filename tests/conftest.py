@@ -1,0 +1,19 @@
+import numpy as np
+import pytest
+
+from granlab.micromech import Material
+
+HOSTUN = dict(kn0=417, ne=0.04, krR=0.26, phi_c=31.3, e_ref=1.2, lam=0.43, xi=0.15, nb=1.31, nd=2.58,
+              A_d=0.66, h=5.34, d50=1.3)
+CAMBRIA = dict(kn0=25.4, ne=0.85, krR=4.09, phi_c=28.7, e_ref=2.54, lam=0.30, xi=0.48, nb=0.29, nd=1.81,
+               A_d=0.33, h=15.3, d50=1.42, a20=0.2)
+
+
+@pytest.fixture
+def hostun():
+    return Material.from_params(**HOSTUN)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261214)
