@@ -206,11 +206,12 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                     # land on the target by secant iterations on the increment size
                     h_a, v_a = 0.0, q_old[key]
                     h_b, v_b = h_try, q_new[key]
+                    h_max = h_try
                     for _land in range(6):
                         if abs(v_b - tv) <= 1e-6 * max(abs(tv), 1.0) or v_b == v_a:
                             break
                         h_c = h_a + (tv - v_a) * (h_b - h_a) / (v_b - v_a)
-                        h_c = float(np.clip(h_c, 1e-6 * h_try, h_try))
+                        h_c = float(np.clip(h_c, 1e-6 * h_max, h_max))
                         try:
                             r = P.restriction(step, ctx, h_c)
                             sol = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
