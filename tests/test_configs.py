@@ -1,0 +1,85 @@
+"""Every bundled config runs to completion and its summary is sane (paper section 6)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granlab import config as C
+from granlab.driver import run_test
+from granlab.io import summarize
+
+CONFIGS = Path(__file__).resolve().parent.parent / "configs"
+
+
+def run_all(name):
+    cfg = C.load_config(CONFIGS / name)
+    out = {}
+    for t in cfg.tests:
+        res = run_test(cfg, t)
+        assert res.completed, f"{t.name}: {res.reason}"
+        assert np.all(np.isfinite(res.data.drop(columns=[c for c in ("b",) if c in res.data]).to_numpy(float)))
+        out[t.name] = (res, summarize(res))
+    return out
+
+
+def test_quickstart():
+    out = run_all("quickstart.yaml")
+    (res, s), = out.values()
+    assert s["peak_q_kPa"] > s["final_q_kPa"]  # dense: peak then softening
+    assert s["final_eps_v"] < 0  # and dilation
+
+
+@pytest.mark.slow
+def test_hostun_programme():
+    out = run_all("hostun_drained.yaml")
+    dense = out["hostun_p100_e0.550"][1]
+    assert dense["peak_q_kPa"] > 1.15 * dense["final_q_kPa"] and dense["final_eps_v"] < 0
+    for loose in ("hostun_p400_e0.722", "hostun_p800_e0.722"):
+        res, s = out[loose]
+        q = res.data["q_kPa"].to_numpy()
+        assert s["final_eps_v"] > 0  # contracts
+        assert q[-1] >= 0.98 * q.max()  # hardens to the end
+    for res, s in out.values():  # all approach constant q and e
+        d = res.data
+        tail = d[d["eps_a"] >= d["eps_a"].iloc[-1] - 0.02]
+        assert np.ptp(tail["q_kPa"]) < 0.05 * abs(s["final_q_kPa"])
+        assert np.ptp(tail["e"]) < 0.01
+
+
+@pytest.mark.slow
+def test_cambria_programme():
+    out = run_all("cambria_drained.yaml")
+    for p in (50, 100, 200, 400):
+        r0, s0 = out[f"cambria_p{p}_w0"]
+        r90, s90 = out[f"cambria_p{p}_w90"]
+        # loading parallel to deposition is stiffer in q ...
+        q0 = np.interp(0.01, r0.data["eps_a"], r0.data["q_kPa"])
+        q90 = np.interp(0.01, r90.data["eps_a"], r90.data["q_kPa"])
+        assert q0 > q90
+        # ... and more dilative
+        assert s0["final_eps_v"] < s90["final_eps_v"]
+        assert s0["final_e"] > s90["final_e"]
+
+
+@pytest.mark.slow
+def test_b_series():
+    out = run_all("true_triaxial_b_series.yaml")
+    etas = [out[f"b{b:.2f}"][1]["final_eta"] for b in (0.0, 0.25, 0.5, 0.75, 1.0)]
+    # the mobilised stress ratio falls from compression (b = 0) to b = 1
+    assert etas[0] > etas[-1]
+    for name, (res, s) in out.items():
+        assert np.allclose(res.data["p_kPa"], 200.0, atol=0.01)
+
+
+@pytest.mark.slow
+def test_cyclic_to_liquefaction():
+    out = run_all("cyclic_undrained.yaml")
+    (res, s), = out.values()
+    d = res.data
+    assert d["u_kPa"].max() > 0.5 * 100  # pore pressure builds up
+    # reversals land on the amplitude; where the sample starts to flow, the last
+    # landing can keep an overshoot of a few tenths of a kPa
+    assert np.max(np.abs(d["q_kPa"])) <= 25 * 1.01
+    assert np.sum(np.isclose(np.abs(d["q_kPa"]), 25.0, rtol=1e-5)) >= 10
+    assert s["final_p_kPa"] < 0.5 * 100
