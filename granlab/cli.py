@@ -69,24 +69,37 @@ def run(
         if unknown:
             _fail(f"{config}: --test: unknown test(s) {', '.join(unknown)}; allowed: {', '.join(sorted(names))}")
         tests = [t for t in tests if t.name in test]
+    from .analysis.compare import compare
+    from .experiments import load_experiment
+
     out = out or Path("outputs") / config.stem
     out.mkdir(parents=True, exist_ok=True)
-    results = []
+    results, per_test = [], {}
     for t in tests:
         res = run_test(cfg, t)
         write_csv(res, out / f"{t.name}.csv")
         results.append(res)
         if not res.completed:
             typer.echo(f"{t.name}: {res.reason}", err=True)
-    write_summary(cfg, results, out)
-    _print_table([summarize(r) for r in results])
+        if t.experiment is not None:
+            ex = t.experiment
+            path = cfg.experiment_path(t)
+            exp, _ = load_experiment(path, ex.columns, ex.units, ex.flip_sign)
+            cyclic = any(s.kind == "cyclic_triaxial" for s in t.steps)
+            per_test[t.name] = {"experiment": str(path.resolve()), "experiment_mapping": ex.model_dump(),
+                                "nrmse": compare(res.data, exp, cyclic=cyclic)}
+    write_summary(cfg, results, out, per_test=per_test)
+    _print_table([summarize(r) | per_test.get(r.name, {}) for r in results])
     typer.echo(f"results in {out}/")
     if not all(r.completed for r in results):
         raise typer.Exit(EXIT_SIM_FAILED)
 
 
 def _print_table(rows: list[dict]) -> None:
+    with_exp = any("nrmse" in r for r in rows)
     head = f"{'test':<24} {'status':<10} {'q_peak_kPa':>11} {'eps_a@peak':>10} {'q/p_end':>8} {'e_end':>7} {'time_s':>7}"
+    if with_exp:
+        head += f" {'NRMSE_q':>8} {'NRMSE_v':>8}"
     typer.echo(head)
     typer.echo("-" * len(head))
 
@@ -94,9 +107,18 @@ def _print_table(rows: list[dict]) -> None:
         return format(v, fmt) if isinstance(v, (int, float)) else "-"
 
     for r in rows:
-        typer.echo(f"{r['name']:<24} {r['status']:<10} {f(r.get('peak_q_kPa'), '11.1f')} "
-                   f"{f(r.get('eps_a_at_peak'), '10.4f')} {f(r.get('final_eta'), '8.3f')} "
-                   f"{f(r.get('final_e'), '7.4f')} {f(r.get('run_time_s'), '7.2f')}")
+        line = (f"{r['name']:<24} {r['status']:<10} {f(r.get('peak_q_kPa'), '11.1f')} "
+                f"{f(r.get('eps_a_at_peak'), '10.4f')} {f(r.get('final_eta'), '8.3f')} "
+                f"{f(r.get('final_e'), '7.4f')} {f(r.get('run_time_s'), '7.2f')}")
+        if with_exp:
+            e = r.get("nrmse", {})
+            qv = e.get("q_kPa", e.get("sigma_ratio"))
+            vv = e.get("eps_v", e.get("e", e.get("u_kPa")))
+            line += f" {f(qv, '8.3f')} {f(vv, '8.3f')}"
+        typer.echo(line)
+    if with_exp:
+        typer.echo("NRMSE: RMS of (simulation at the measured axial strains - measurement) over the common range, "
+                   "divided by the measured range (q or sigma_1/sigma_3; eps_v, e or u)")
 
 
 @app.command()

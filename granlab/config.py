@@ -17,7 +17,7 @@ from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from .micromech import directions as dirs
 from .micromech import fabric as fab
@@ -240,7 +240,11 @@ class Initial(_Strict):
 
 
 class ExperimentRef(_Strict):
-    path: str = Field(description="experiment CSV (granlab convention), relative to the config file")
+    path: str = Field(description="experiment CSV, relative to the config file")
+    columns: dict[str, str] | None = Field(
+        None, description="granlab quantity -> column name in the file (omit for granlab-convention files)")
+    units: dict[str, str] | None = Field(None, description="granlab quantity -> unit of its column (percent, MPa, ...)")
+    flip_sign: list[str] | None = Field(None, description="quantities whose sign is flipped (compression-negative files)")
 
 
 class TestConfig(_Strict):
@@ -252,11 +256,20 @@ class TestConfig(_Strict):
 
 
 class Config(_Strict):
+    _base_dir: Path = PrivateAttr(default_factory=Path.cwd)
     title: str = ""
     sand: Sand
     fabric: Fabric | None = Field(None, description="overrides the sand's inherent fabric")
     numerics: NumericsConfig = NumericsConfig()
     tests: list[TestConfig] = Field(min_length=1)
+
+    @property
+    def base_dir(self) -> Path:
+        """Folder that relative paths (experiments) are resolved against."""
+        return self._base_dir
+
+    def experiment_path(self, test: "TestConfig") -> Path | None:
+        return None if test.experiment is None else (self._base_dir / test.experiment.path)
 
     @property
     def effective_fabric(self) -> Fabric:
@@ -416,7 +429,24 @@ def load_config(path: str | Path) -> Config:
         source = f"{path} (sand from {sp})"
     else:
         source = str(path)
-    return config_from_dict(data, source)
+    cfg = config_from_dict(data, source)
+    cfg._base_dir = path.resolve().parent
+    check_experiments(cfg, str(path))
+    return cfg
+
+
+def check_experiments(cfg: Config, source: str) -> None:
+    """Load every experiment a config names, so a bad file is refused before anything runs."""
+    from .experiments import ExperimentError, load_experiment
+
+    for i, t in enumerate(cfg.tests):
+        if t.experiment is None:
+            continue
+        ex = t.experiment
+        try:
+            load_experiment(cfg.experiment_path(t), ex.columns, ex.units, ex.flip_sign)
+        except ExperimentError as exc:
+            raise ConfigError(f"{source}: tests[{i}].experiment: {exc}") from None
 
 
 def config_from_dict(data: dict, source: str = "<config>") -> Config:

@@ -60,14 +60,15 @@ def write_csv(res: Result, path: Path) -> None:
         res.data.to_csv(fh, index=False, float_format=FLOAT_FORMAT)
 
 
-def write_summary(cfg: C.Config, results: list[Result], out: Path, extra: dict | None = None) -> dict:
+def write_summary(cfg: C.Config, results: list[Result], out: Path, extra: dict | None = None,
+                  per_test: dict | None = None) -> dict:
     summary = dict(
         granlab_version=__version__,
         config_hash=C.config_hash(cfg),
         convention=CONVENTION,
         units=dict(stress="kPa", strain="-", angle="deg"),
         references=REFERENCES,
-        tests=[summarize(r) | {"csv": f"{r.name}.csv"} for r in results],
+        tests=[summarize(r) | {"csv": f"{r.name}.csv"} | (per_test or {}).get(r.name, {}) for r in results],
         config=C.canonical(cfg),
     )
     if extra:
