@@ -122,6 +122,30 @@ def _print_table(rows: list[dict]) -> None:
 
 
 @app.command()
+def plot(
+    result_dir: Path = typer.Argument(..., help="Folder written by granlab run (summary.json and CSVs)."),
+    experiments: Optional[list[Path]] = typer.Option(None, "--experiments", "-e",
+                                                     help="More experiment CSVs to overlay (granlab convention)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Figure folder (default: RESULT_DIR/figures)."),
+    pdf: bool = typer.Option(False, "--pdf", help="Also write PDF files."),
+):
+    """Plot the results of RESULT_DIR with the experiments its tests name (markers)."""
+    from .experiments import ExperimentError
+    from .plot import load_experiments, load_results, programme_figures, save
+
+    if not (result_dir / "summary.json").is_file():
+        _fail(f"{result_dir}: no summary.json (not a folder written by granlab run)")
+    summary, data = load_results(result_dir)
+    try:
+        exps = load_experiments(summary, experiments)
+    except ExperimentError as exc:
+        _fail(str(exc))
+    paths = save(programme_figures(summary, data, exps), out or result_dir / "figures", pdf=pdf)
+    for p in paths:
+        typer.echo(str(p))
+
+
+@app.command()
 def check(config: Path = typer.Argument(..., help="YAML config to validate.")):
     """Validate CONFIG (schema and physics) without running it."""
     cfg = _load(config)

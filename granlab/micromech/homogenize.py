@@ -108,14 +108,27 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
         return Rc, Rk, merit
 
     total_sub = 0
-    try:
-        contact = evaluate(dd0)
-    except ContactFailure as exc:
-        raise IncrementFailure(f"contact law failed at the predictor: {exc}",
-                               SolveInfo(False, 0, np.inf, 0, 0, str(exc))) from None
-    dd = dd0
-    f0 = np.concatenate([contact[0][:, None], contact[1]], axis=1)
-    dsig = average_stress(cp, 1.0 / (c * cp.l), f0) - sigma
+    # predictors (the caller's first): the best starting residual wins
+    cands = dd0 if isinstance(dd0, (list, tuple)) else [dd0]
+    best = None
+    reason = ""
+    for cand in cands:
+        if best is not None and best[0] < 0.05:
+            break  # a good start: the other predictors are not tried
+        try:
+            ct = evaluate(cand)
+        except ContactFailure as exc:
+            reason = str(exc)
+            continue
+        f0 = np.concatenate([ct[0][:, None], ct[1]], axis=1)
+        ds = average_stress(cp, 1.0 / (c * cp.l), f0) - sigma
+        m = residual(cand, ds, ct)[2]
+        if best is None or m < best[0]:
+            best = (m, cand, ds, ct)
+    if best is None:
+        raise IncrementFailure(f"contact law failed at the predictor: {reason}",
+                               SolveInfo(False, 0, np.inf, 0, 0, reason))
+    _, dd, dsig, contact = best
     Rc, Rk, merit = residual(dd, dsig, contact)
     total_sub += contact[5].substeps
     it = 0

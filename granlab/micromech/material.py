@@ -23,7 +23,7 @@ from . import fabric as fab
 from .contact import ContactParams
 from .homogenize import Coupling, IncrementFailure, SolveInfo, build_coupling, solve_increment
 from .state import State
-from .voigt import to_voigt
+from .voigt import to_tensor, to_voigt
 
 KPA = 1e-3  # MPa per kPa
 
@@ -169,7 +169,14 @@ class Material:
         c = 1.0 / (NV * self.params.d50)
         ab, ad = self.bounds(e, p_kPa)
         N = state.fn.size
-        dd0 = (state.dd_last.reshape(-1) + state.S_last @ (deps - state.deps_last)).reshape(N, 3)
+        # predictors: linearised about the last increment; the last increment scaled;
+        # the uniform-strain (Voigt) field.  The material Newton starts from the best.
+        dd_lin = (state.dd_last.reshape(-1) + state.S_last @ (deps - state.deps_last)).reshape(N, 3)
+        nl = float(np.dot(state.deps_last, state.deps_last))
+        dd_scaled = state.dd_last * (float(np.dot(deps, state.deps_last)) / nl if nl > 0 else 0.0)
+        dd_voigt = np.einsum("aij,aj->ai", self.coupling.Q,
+                             self.params.d50 * np.einsum("ij,aj->ai", to_tensor(deps), self.rule.n))
+        dd0 = [dd_lin, dd_scaled, dd_voigt]
         fn0 = state.fn0
         dsig, dd, (fn, fr, al, f0), D, S, info = solve_increment(
             self.coupling, self.contact, c, state.sigma, state.fn, state.fr, state.al, fn0,
