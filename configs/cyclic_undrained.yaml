@@ -1,6 +1,6 @@
 # Undrained stress-controlled cyclic triaxial test on loose Hostun sand (e0 = 0.85 > e_c(100 kPa) = 0.78) to liquefaction:
 # q reverses at +-25 kPa; the test ends at liquefaction (p < numerics.liquefaction_p_kPa),
-# at 1 % double-amplitude axial strain (cyclic mobility: the sample flows in extension),
+# at 5 % double-amplitude axial strain (the sample flows in extension at its critical state),
 # or after 50 cycles.
 title: "Hostun sand, undrained cyclic triaxial to liquefaction"
 sand: hostun
@@ -13,4 +13,4 @@ tests:
         drainage: undrained
         control: stress
         amplitude_q_kPa: 25
-        until: {liquefaction: true, eps_a_da: 0.01, cycles: 50}
+        until: {liquefaction: true, eps_a_da: 0.05, cycles: 50}

@@ -41,6 +41,19 @@ class ControlInfo:
     control_residual: float  # restriction residual (scaled)
 
 
+def _solve6(J: np.ndarray, rhs: np.ndarray, stress_rows: np.ndarray) -> np.ndarray:
+    """Minimum-norm solution of the 6 x 6 system with the stress rows scaled by one common
+    stiffness.  At a critical state the tangent has (near-)zero stiffness in some shear
+    directions, and a stress-controlled shear component leaves its strain undetermined:
+    the minimum-norm solution keeps it at zero (the symmetric branch) instead of
+    amplifying round-off.  (Scaling each row by its own maximum would hide exactly that
+    near-zero row from the singular-value cut.)"""
+    kmax = float(np.max(np.abs(J[stress_rows]))) if np.any(stress_rows) else 1.0
+    rw = np.where(stress_rows, 1.0 / max(kmax, 1e-300), 1.0)
+    y = np.linalg.lstsq(J * rw[:, None], rhs * rw, rcond=1e-9)[0]
+    return y
+
+
 def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess: np.ndarray,
                 tol: float = 1e-8, max_iter: int = 12):
     """Find d_eps with M d_sigma + N d_eps = b.  Returns
@@ -49,11 +62,7 @@ def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess:
     srow = r.stress_rows
     # restriction residuals are scaled to relative stress (by p) and to strain
     scale = np.where(srow, p, 1e-3)
-    J = r.M @ D_guess + r.N
-    try:
-        deps = np.linalg.solve(J, r.b)
-    except np.linalg.LinAlgError:
-        deps = np.linalg.lstsq(J, r.b, rcond=None)[0]
+    deps = _solve6(r.M @ D_guess + r.N, r.b, srow)
     inner = 0
     prev = np.inf
     base = None  # last evaluated strain increment, for backtracking
@@ -80,12 +89,7 @@ def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess:
         if it > 4 and cres > 0.5 * prev:
             raise ControlFailure(f"mixed control stalled (residual {cres:.2e})")
         prev = cres
-        J = r.M @ D + r.N
-        try:
-            delta = -np.linalg.solve(J, res)
-        except np.linalg.LinAlgError:
-            raise ControlFailure("singular mixed-control Jacobian M D + N (the prescribed "
-                                 "stress path cannot be followed here)") from None
+        delta = -_solve6(r.M @ D + r.N, res, srow)
         # trust region: a correction is never larger than a few increments
         dmax = float(np.max(np.abs(delta)))
         if dmax > 4.0 * size:

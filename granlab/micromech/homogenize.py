@@ -83,6 +83,24 @@ class IncrementFailure(RuntimeError):
         self.info = info
 
 
+def _direction(J: np.ndarray, rhs: np.ndarray, kind: str):
+    """Solve J x = rhs: LU ('newton') or the minimum-norm least-squares solution of the
+    row- and column-equilibrated system ('min-norm', SVD with a relative cut 1e-10)."""
+    if kind == "newton":
+        try:
+            return sla.lu_solve(sla.lu_factor(J, check_finite=False), rhs, check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+    r = 1.0 / np.maximum(np.max(np.abs(J), axis=1), 1e-300)
+    Jr = J * r[:, None]
+    c = 1.0 / np.maximum(np.max(np.abs(Jr), axis=0), 1e-300)
+    try:
+        y = np.linalg.lstsq(Jr * c[None, :], rhs * (r[:, None] if rhs.ndim == 2 else r), rcond=1e-10)[0]
+    except np.linalg.LinAlgError:
+        return None
+    return y * (c[:, None] if rhs.ndim == 2 else c)
+
+
 def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.ndarray,
                     fn, fr, al, fn0, deps: np.ndarray, dd0: np.ndarray, ab: float, ad: float,
                     tol: float, max_iter: int):
@@ -151,45 +169,56 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
                              f"no convergence in {it} iterations (residual {merit:.2e})")
             raise IncrementFailure(info.reason, info)
         rhs = -np.concatenate([Rc.ravel(), Rk])
-        try:
-            dx = np.linalg.solve(J, rhs)
-        except np.linalg.LinAlgError:
-            info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
-                             "singular bordered system")
-            raise IncrementFailure(info.reason, info) from None
         it += 1
-        step = 1.0
-        for _ls in range(8):
-            dd_t = dd + step * dx[:n3].reshape(N, 3)
-            ds_t = dsig + step * dx[n3:]
-            try:
-                ct = evaluate(dd_t)
-            except ContactFailure as exc:
-                if _DEBUG:
-                    print("  contact failure", exc, "step", step)
-                step *= 0.5
+        trial = None
+        for kind in ("newton", "min-norm"):
+            dx = _direction(J, rhs, kind)
+            if dx is None:
                 continue
-            total_sub += ct[5].substeps
-            Rc_t, Rk_t, m_t = residual(dd_t, ds_t, ct)
-            if m_t < merit or m_t <= tol or _ls == 7:
+            step = 1.0
+            for _ls in range(6 if kind == "newton" else 8):
+                dd_t = dd + step * dx[:n3].reshape(N, 3)
+                ds_t = dsig + step * dx[n3:]
+                try:
+                    ct = evaluate(dd_t)
+                except ContactFailure as exc:
+                    if _DEBUG:
+                        print("  contact failure", exc, "step", step)
+                    step *= 0.5
+                    continue
+                total_sub += ct[5].substeps
+                Rc_t, Rk_t, m_t = residual(dd_t, ds_t, ct)
+                if trial is None or m_t < trial[0]:
+                    trial = (m_t, dd_t, ds_t, ct, Rc_t, Rk_t, step, kind)
+                if m_t < (1.0 - 1e-4 * step) * merit or m_t <= tol:
+                    break
+                step *= 0.5
+            # a Newton step that had to be cut hard signals a (near-)singular bordered
+            # system: many contacts sliding at a zero plastic modulus (critical state)
+            # leave the split of the strain among them undetermined.  The minimum-norm
+            # direction picks the smallest slips; the stress is unaffected.
+            if trial is not None and trial[0] < merit and trial[6] >= 0.25:
                 break
-            step *= 0.5
-        else:
+        if trial is None or not trial[0] < merit:
             info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
-                             "contact law failed along the Newton direction")
+                             "contact law failed along the Newton direction" if trial is None else
+                             f"no descent along the Newton or minimum-norm direction (residual {merit:.2e})")
             raise IncrementFailure(info.reason, info)
+        m_t, dd_t, ds_t, ct, Rc_t, Rk_t, step, kind = trial
         dd, dsig, contact, Rc, Rk, merit = dd_t, ds_t, ct, Rc_t, Rk_t, m_t
-        if _DEBUG: print("  newton", it, "merit", merit, "step", step, "npl", ct[5].n_plastic)
+        if _DEBUG:
+            print("  newton", it, "merit", merit, "step", step, kind, "npl", ct[5].n_plastic)
     if not np.isfinite(merit):
         info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "non-finite residual")
         raise IncrementFailure(info.reason, info)
     rhs = np.zeros((n3 + 6, 6))
     rhs[n3:] = np.eye(6)
-    try:
-        Y = sla.lu_solve(sla.lu_factor(J, check_finite=False), rhs, check_finite=False)
-    except (np.linalg.LinAlgError, ValueError):
+    Y = _direction(J, rhs, "newton")
+    if Y is None or not np.all(np.isfinite(Y)) or np.linalg.cond(J) > 1e13:
+        Y = _direction(J, rhs, "min-norm")
+    if Y is None:
         info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "singular tangent")
-        raise IncrementFailure(info.reason, info) from None
+        raise IncrementFailure(info.reason, info)
     D = Y[n3:]
     S = Y[:n3]
     info = SolveInfo(True, it, merit, total_sub, contact[5].n_plastic)
