@@ -104,7 +104,8 @@ def _print_table(rows: list[dict]) -> None:
     typer.echo("-" * len(head))
 
     def f(v, fmt):
-        return format(v, fmt) if isinstance(v, (int, float)) else "-"
+        width = int("".join(ch for ch in fmt.split(".")[0] if ch.isdigit()) or 0)
+        return format(v, fmt) if isinstance(v, (int, float)) else "-".rjust(width)
 
     for r in rows:
         line = (f"{r['name']:<24} {r['status']:<10} {f(r.get('peak_q_kPa'), '11.1f')} "

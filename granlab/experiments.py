@@ -33,7 +33,12 @@ def load_experiment(path: str | Path, columns: dict | None = None, units: dict |
         raise ExperimentError(f"{path}: experiment file not found")
     try:
         with open(path, newline="") as fh:
-            rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+            rd = csv.reader(fh)
+            rows, lines = [], []  # kept rows and their line numbers in the file
+            for r in rd:
+                if r and any(t.strip() for t in r) and not r[0].lstrip().startswith("#"):
+                    rows.append(r)
+                    lines.append(rd.line_num)
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise ExperimentError(f"{path}: cannot read as CSV ({exc})") from None
     if not rows:
@@ -69,9 +74,9 @@ def load_experiment(path: str | Path, columns: dict | None = None, units: dict |
             try:
                 vals[i] = float(tok)
             except ValueError:
-                raise ExperimentError(f"{path}: row {i + 2}, column {col!r}: not a number ({tok!r})") from None
+                raise ExperimentError(f"{path}: row {lines[i + 1]}, column {col!r}: not a number ({tok!r})") from None
             if not np.isfinite(vals[i]):
-                raise ExperimentError(f"{path}: row {i + 2}, column {col!r}: not a finite number ({tok!r})")
+                raise ExperimentError(f"{path}: row {lines[i + 1]}, column {col!r}: not a finite number ({tok!r})")
         vals *= table[unit]
         if q in flips:
             vals = -vals
@@ -79,5 +84,12 @@ def load_experiment(path: str | Path, columns: dict | None = None, units: dict |
     meta = {}
     side = path.with_suffix(".yaml")
     if side.is_file():
-        meta = yaml.safe_load(side.read_text()) or {}
+        try:
+            meta = yaml.safe_load(side.read_text()) or {}
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            where = f" at line {mark.line + 1}" if mark else ""
+            raise ExperimentError(f"{side}: sidecar is not valid YAML{where}") from None
+        if not isinstance(meta, dict):
+            raise ExperimentError(f"{side}: sidecar must be a YAML mapping of test conditions")
     return pd.DataFrame(out), meta

@@ -88,6 +88,8 @@ def programme_figures(summary: dict, data: dict[str, pd.DataFrame], exps: dict[s
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     mono = {n: d for n, d in data.items() if not _is_cyclic(d)}
     cyc = {n: d for n, d in data.items() if _is_cyclic(d)}
+    # experiments that belong to no test of the run (granlab plot --experiments)
+    loose = {n: e for n, e in exps.items() if n not in data}
 
     def each(names):
         for i, n in enumerate(names):
@@ -107,6 +109,9 @@ def programme_figures(summary: dict, data: dict[str, pd.DataFrame], exps: dict[s
                     if y == "q_kPa" and "q_kPa" not in exps[n] and "sigma_ratio" in exps[n] and "sigma_3_kPa" not in exps[n]:
                         continue
                     _xy(ax, exps[n], x, ye, "marker", c, f"{n} (measured)")
+            for k, (n, e) in enumerate(loose.items()):
+                if "cycle" not in e:
+                    _xy(ax, e, x, y, "marker", "0.3", f"{n} (measured)")
             ax.legend(fontsize=7, ncol=2)
             figs[fname] = fig
         # e - log p with the critical state line of the sand
@@ -148,6 +153,9 @@ def programme_figures(summary: dict, data: dict[str, pd.DataFrame], exps: dict[s
                 _xy(ax, cyc[n], x, y, "line", c, n)
                 if n in exps:
                     _xy(ax, exps[n], x, y, "marker", c, f"{n} (measured)")
+            for n, e in loose.items():
+                if "cycle" in e:
+                    _xy(ax, e, x, y, "marker", "0.3", f"{n} (measured)")
             ax.legend(fontsize=7)
             figs[fname] = fig
         fig, ax = _figure(title, LABELS["cycle"], LABELS["ru"])

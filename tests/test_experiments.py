@@ -281,8 +281,6 @@ def test_missing_file(tmp_path):
     assert "not found" in _one_line(exc, f)
 
 
-@pytest.mark.xfail(strict=True, reason="granlab/experiments.py numbers rows after dropping '#' comment lines and "
-                   "blank lines, so 'row N' is not the file's line N (fix: keep csv.reader.line_num per row)")
 def test_row_number_is_the_line_of_the_file_with_comments(tmp_path):
     f = _write(tmp_path / "g.csv", "# exported by the lab\n# units: -, kPa\neps_a,q_kPa\n0,0\n\n0.001,abc\n")
     with pytest.raises(ExperimentError) as exc:
@@ -291,14 +289,17 @@ def test_row_number_is_the_line_of_the_file_with_comments(tmp_path):
     assert "'q_kPa'" in msg and "row 6" in msg  # 'abc' is on line 6 of the file
 
 
-@pytest.mark.xfail(strict=True, reason="granlab/experiments.py: an unreadable sidecar <name>.yaml raises yaml's "
-                   "error (a traceback in granlab run) instead of ExperimentError")
 def test_bad_sidecar_yaml_is_an_experiment_error(tmp_path):
     f = _write(tmp_path / "h.csv", "eps_a,q_kPa\n0,0\n0.001,50\n")
-    _write(tmp_path / "h.yaml", "e0: [0.8,\n")
+    side = _write(tmp_path / "h.yaml", "e0: [0.8,\n")
     with pytest.raises(ExperimentError) as exc:
         load_experiment(f)
-    _one_line(exc, f)
+    msg = str(exc.value)
+    assert "\n" not in msg and str(side) in msg and "YAML" in msg
+    _write(side, "- just\n- a list\n")  # valid YAML, but not a mapping of test conditions
+    with pytest.raises(ExperimentError) as exc:
+        load_experiment(f)
+    assert str(side) in str(exc.value) and "\n" not in str(exc.value)
 
 
 TINY_DRAINED = {"kind": "triaxial", "drainage": "drained", "until": {"eps_a": 0.002}}
@@ -572,8 +573,6 @@ def test_run_summary_reports_nrmse(mono_run):
     assert m.sum() >= 2 and m.sum() < len(meas)  # the simulation stops at 1 %: only part of TMD2 counts
 
 
-@pytest.mark.xfail(strict=True, reason="granlab/plot.py draws an experiment only for a test of the same name: "
-                   "files given to granlab plot --experiments are silently left out")
 def test_plot_overlays_extra_experiment_files(mono_run):
     import matplotlib.pyplot as plt
 
@@ -591,8 +590,6 @@ def test_plot_overlays_extra_experiment_files(mono_run):
             plt.close(f)
 
 
-@pytest.mark.xfail(strict=True, reason="granlab/cli.py _print_table: a missing value prints an unpadded '-', "
-                   "so rows without NRMSE are shorter than the header and the columns shift")
 def test_run_table_columns_stay_aligned(mono_run):
     lines = mono_run["run"].output.splitlines()
     head, rows = lines[0], [ln for ln in lines if ln.startswith(("drained_tc ", "undrained_tc "))]
