@@ -169,30 +169,68 @@ def _secant(p: ContactParams, fn_a, fn):
     return np.where(small, normal_stiffness(p, fn_a), (fn - fn_a) / np.where(small, 1.0, dphi)), dphi
 
 
-def _return_map(p: ContactParams, fn_a, fr_a, al_a, f0_a, dn, dr, fn, al, f0, ab, ad):
-    """Given trial unknowns (fn, alpha, fn0), the derived end state and the
-    residuals of the backward-Euler return."""
+def _normal_flow(p: ContactParams, al, qv, r_ef, ad):
+    """Plastic normal displacement per unit multiplier (paper Eq. 4), with
+    qv = r_ef s = (f_r - f_n alpha)/f_n:  D r_ef + exp(-V r_ef), D = A_d (ad - alpha.s)."""
+    return p.A_d * (ad * r_ef - _dot2(al, qv)) + np.exp(-p.V * r_ef)
+
+
+def _hardening(p: ContactParams, fn, al, qv, r_ef, ab):
+    """d alpha per unit multiplier (paper Eq. 5): h_eff r_ef (ab s - alpha)."""
+    kn = normal_stiffness(p, fn)
+    h_eff = p.h * kn / fn if p.h_scaled else p.h + 0.0 * fn
+    return h_eff[..., None] * (ab * qv - r_ef[..., None] * al)
+
+
+def _cap_hardening(p: ContactParams, f0, Rn):
+    """d f_n0 per unit multiplier: f_n0 <R_n> / (rho_c l)."""
+    return f0 * np.where(_re(Rn) > 0, Rn, 0.0) / (p.rho_c * p.l)
+
+
+def _trial_z(p: ContactParams, fn_a, fr_a, f0_a, dr, fn, al):
+    """Elastic secant stiffnesses and the trial tangential force relative to f_n alpha."""
     ksec, dphi = _secant(p, fn_a, fn)
     kr = p.krR * ksec
     eta_a = fr_a / fn_a[..., None]
     expo_X = p.X * np.exp(-p.V * _radius(p, fn_a, f0_a))
     ztr = fr_a + kr[..., None] * (dr - expo_X[..., None] * eta_a) - fn[..., None] * al
+    return ztr, kr, dphi
+
+
+def _return_map(p: ContactParams, fn_a, fr_a, al_a, f0_a, dn, dr, fn, al, f0, ab, ad):
+    """Open wedge.  Given trial unknowns (fn, alpha), the derived end state and the
+    residuals of the backward-Euler return: the tangential flow is radial, so
+    s = unit(z_trial) and the multiplier follows from |z| = m f_n in closed form."""
+    ztr, kr, dphi = _trial_z(p, fn_a, fr_a, f0_a, dr, fn, al)
     rho = _norm2(ztr)
     rho_s = np.where(_re(rho) > 0, rho, 1.0)
     s = ztr / rho_s[..., None]
     rs = _radius(p, fn, f0)
     lam = (rho - rs * fn) / (kr * rs)
-    Rn = p.A_d * (ad - _dot2(al, s)) * rs + np.exp(-p.V * rs)
-    kn = normal_stiffness(p, fn)
-    H = (p.h * kn / fn if p.h_scaled else p.h) * rs
+    qv = rs[..., None] * s
+    Rn = _normal_flow(p, al, qv, rs, ad)
     E1 = (dphi - (dn - lam * Rn)) * (normal_stiffness(p, fn_a) / fn_a)
-    E2 = al - al_a - (lam * H)[..., None] * (ab * s - al)
-    out = [E1, E2[..., 0], E2[..., 1]]
-    if p.cap:
-        Rp = np.where(_re(Rn) > 0, Rn, 0.0)
-        out.append((f0 - f0_a - lam * f0 * Rp / (p.rho_c * p.l)) / f0_a)
-    fr = fn[..., None] * (al + rs[..., None] * s)
-    return np.stack(out, axis=-1), fr, lam
+    E2 = al - al_a - lam[..., None] * _hardening(p, fn, al, qv, rs, ab)
+    fr = fn[..., None] * (al + qv)
+    return np.stack([E1, E2[..., 0], E2[..., 1]], axis=-1), fr, lam
+
+
+def _return_map_cap(p: ContactParams, fn_a, fr_a, al_a, f0_a, dn, dr, fn, al, f0, lam, ab, ad):
+    """Capped surface.  Unknowns (fn, alpha, fn0, multiplier); the tangential flow is
+    still radial, z = z_trial / (1 + k_r lam / f_n), which stays defined at the cap
+    tip (z -> 0, pure compaction)."""
+    ztr, kr, dphi = _trial_z(p, fn_a, fr_a, f0_a, dr, fn, al)
+    z = ztr / (1.0 + kr * lam / fn)[..., None]
+    qv = z / fn[..., None]
+    r_ef = _norm2(qv)
+    Rn = _normal_flow(p, al, qv, r_ef, ad)
+    g, _, _ = _cap_g(p, fn, f0)
+    E1 = (dphi - (dn - lam * Rn)) * (normal_stiffness(p, fn_a) / fn_a)
+    E2 = al - al_a - lam[..., None] * _hardening(p, fn, al, qv, r_ef, ab)
+    E3 = (f0 - f0_a - lam * _cap_hardening(p, f0, Rn)) / f0_a
+    E4 = (_dot2(z, z) - (p.m * fn) ** 2 * g) / (p.m * fn_a) ** 2
+    fr = fn[..., None] * al + z
+    return np.stack([E1, E2[..., 0], E2[..., 1], E3, E4], axis=-1), fr, lam
 
 
 def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
@@ -200,9 +238,8 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
     fn_t = _phi_inv(p, _phi(p, fn) + dn)
     ksec, _ = _secant(p, fn, fn_t)
     fr_t = fr + (p.krR * ksec)[..., None] * dr
-    rs_t = _radius(p, fn_t, fn0)
-    z_t = fr_t - fn_t[..., None] * al
-    F_t = _re(_norm2(z_t) - rs_t * fn_t)[0]
+    F_t, S_t = _yield(p, fn_t, fr_t, al, fn0)
+    F_t = _re(F_t)[0] / np.maximum(S_t[0], 1e-300) * p.m * np.maximum(_re(fn_t)[0], p.f_floor)
     openc = _re(fn)[0] <= p.f_floor
     plastic = (F_t > 1e-12 * p.m * np.maximum(_re(fn_t)[0], p.f_floor)) & ~openc
     info.n_open = int(np.count_nonzero(openc))
@@ -216,30 +253,34 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
     # start the return from the trial normal force, or from the committed one
     # where the trial opens the contact (plastic dilation may keep it closed)
     fn_start = np.where(_re(fn_t[:, idx]) > 0.5 * _re(fa), fn_t[:, idx], fa)
-    u = [fn_start, ala.copy(), f0a.copy()]
-    nu = 4 if p.cap else 3
+    nu = 5 if p.cap else 3
+    lam_scale = 1e-3 * p.f_ref / p.kn0 / p.m  # a typical multiplier [mm]
 
-    def unpack(v):
-        fn_u = v[..., 0]
-        al_u = v[..., 1:3]
-        f0_u = v[..., 3] if p.cap else f0a
-        return fn_u, al_u, f0_u
+    def evalmap(a, v):
+        if p.cap:
+            return _return_map_cap(*a, v[..., 0], v[..., 1:3], v[..., 3], v[..., 4], ab, ad)
+        return _return_map(*a, v[..., 0], v[..., 1:3], a[4], ab, ad)
 
-    def pack(fn_u, al_u, f0_u):
-        cols = [fn_u[..., None], al_u] + ([f0_u[..., None]] if p.cap else [])
-        return np.concatenate(cols, axis=-1)
-
-    v = pack(*u)
-    real_args = tuple(_re(a[0]) for a in (fa, fra, ala, f0a, dna, dra))
+    cols = [fn_start[..., None], ala]
+    if p.cap:
+        cols += [f0a[..., None], np.zeros_like(fn_start)[..., None]]
+    v = np.concatenate(cols, axis=-1)
+    real_args = (p,) + tuple(_re(a[:1]) for a in (fa, fra, ala, f0a, dna, dra))
+    scales = np.array([1e-3 * p.f_ref, 1e-3, 1e-3, 1e-3 * p.f_ref, lam_scale][:nu])
     extra = 0
     prev = np.inf
     fa_r = _re(fa[0])
+
+    def cres(E, collapsed):
+        return np.where(collapsed, 0.0, np.max(np.abs(_re(E[0])), axis=-1))
+
+    E, _, _ = evalmap(args, v)
     for it in range(p.max_iter):
-        E, _, _ = _return_map(*args, *unpack(v), ab, ad)
         # a return driven to f_n -> 0 is a contact pulled open: no plastic state
         # exists; it is handed back as the elastic trial (see below)
         collapsed = _re(v[0, :, 0]) < 1e-6 * fa_r
-        res = float(np.max(np.where(collapsed[:, None], 0.0, np.abs(_re(E[0])))))
+        rc = cres(E, collapsed)
+        res = float(np.max(rc))
         # converged, or stalled at the round-off floor just above the tolerance
         stalled = res <= 1e3 * p.tol and res >= 0.5 * prev
         prev = res
@@ -255,11 +296,11 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
         E0 = _re(E[0])
         Jm = np.empty((idx.size, nu, nu))
         for k in range(nu):
-            hk = 1e-7 * np.maximum(np.abs(v0[:, k]), 1e-3 * (p.f_ref if k in (0, 3) else 1.0))
+            hk = 1e-7 * np.maximum(np.abs(v0[:, k]), scales[k])
             vk = v0.copy()
             vk[:, k] += hk
-            Ek, _, _ = _return_map(p, *real_args, *unpack(vk), ab, ad)
-            Jm[:, :, k] = (Ek - E0) / hk[:, None]
+            Ek, _, _ = evalmap(real_args, vk[None])
+            Jm[:, :, k] = (_re(Ek[0]) - E0) / hk[:, None]
         Jm[collapsed] = np.eye(nu)
         try:
             dv = np.linalg.solve(Jm[None].astype(E.dtype), -E[..., None])[..., 0]
@@ -271,11 +312,18 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
         for k in ((0, 3) if p.cap else (0,)):
             cur, d = _re(v[0, :, k]), _re(dv[0, :, k])
             step = np.minimum(step, np.where(cur + d <= 0.2 * cur, 0.8 * cur / np.maximum(-d, 1e-300), 1.0))
-        v = v + step[None, :, None] * dv
-    else:
-        raise ContactFailure(f"contact return did not converge in {p.max_iter} iterations (residual {res:.2e})")
-    fn_u, al_u, f0_u = unpack(v)
-    E, fr_u, lam = _return_map(*args, fn_u, al_u, f0_u, ab, ad)
+        # backtracking per contact: keep a step only where the residual does not grow
+        for _ls in range(6):
+            vt = v + step[None, :, None] * dv
+            Et, _, _ = evalmap(args, vt)
+            worse = (cres(Et, collapsed) > np.maximum(rc, 10 * p.tol)) & ~collapsed
+            if not np.any(worse) or _ls == 5:
+                break
+            step = np.where(worse, 0.5 * step, step)
+        v, E = vt, Et
+    E, fr_u, lam = evalmap(args, v)
+    fn_u, al_u = v[..., 0], v[..., 1:3]
+    f0_u = v[..., 3] if p.cap else f0a
     # contacts pulled open, or whose return lands on a negative multiplier, keep
     # the elastic trial (with the floor stiffness of the normal law in tension)
     keep_trial = collapsed | (_re(lam[0]) < 0)

@@ -1,0 +1,67 @@
+"""Every model choice of docs/model_choices.md is an option; each is exercised here with a
+non-default value against an independent expectation."""
+
+import numpy as np
+import pytest
+
+from granlab.micromech import Material
+
+from .conftest import HOSTUN
+from .helpers import drained_triaxial
+
+
+def test_coordination_option_scales_the_bulk_modulus():
+    """K = (N/V) l^2 k_n / 9 with N/V = 3 n_c / (pi d^3 (1 + e)): K is proportional to n_c."""
+    e0 = 0.6
+    d = np.array([1e-6, 1e-6, 1e-6, 0, 0, 0])
+    Ks = []
+    for co in ((13.28, 8.0), (10.0, 5.0)):
+        mat = Material.from_params(**{**HOSTUN, "ne": 0.0, "coordination": co})
+        st = mat.initial_state([100.0] * 3 + [0.0] * 3, e0)
+        sig, _, _, _ = mat.update(st, d)
+        Ks.append((np.mean(sig[:3]) - 100.0) / 3e-6)
+    assert Ks[1] / Ks[0] == pytest.approx((10.0 - 5.0 * e0) / (13.28 - 8.0 * e0), rel=1e-8)
+
+
+def test_hardening_scale_none_is_much_softer():
+    """Without the k_n/f_n scale the Table 2 set hardly mobilises shear strength
+    (model.md: q ~ 25 kPa at 2 % instead of a peak near 350 kPa)."""
+    scaled = drained_triaxial(Material.from_params(**HOSTUN), 100.0, 0.6, 1e-3, 20)
+    raw = drained_triaxial(Material.from_params(**{**HOSTUN, "hardening_scale": "none"}), 100.0, 0.6, 1e-3, 20)
+    assert raw[-1, 2] < 0.2 * scaled[:, 2].max()
+    assert raw[-1, 2] > 0
+
+
+def test_dilatancy_form_paper_does_not_let_dense_sand_dilate():
+    """As printed, alpha_c^d = alpha_c^c (e_c/e)^n_d lies above the bound for dense sand,
+    so a dense sample keeps contracting (the reason for the default)."""
+    default = drained_triaxial(Material.from_params(**HOSTUN), 100.0, 0.6, 1e-3, 30)
+    paper = drained_triaxial(Material.from_params(**{**HOSTUN, "dilatancy_form": "paper"}), 100.0, 0.6, 1e-3, 30)
+    assert default[-1, 3] > 0.6  # e grows: dilation
+    assert paper[-1, 3] < 0.6  # e falls: contraction
+
+
+def test_cap_yields_in_isotropic_compression():
+    """With the cap (OCR = 2) isotropic compression is elastic up to twice the initial
+    contact forces, i.e. p = 2 p0 (static localization: f_n proportional to p), then the
+    contacts compact plastically and the sample becomes several times more compressible."""
+    import yaml
+
+    from granlab import config as C
+    from granlab.driver import build_material, run_test
+
+    sand = yaml.safe_load(open(C.REPO_SANDS / "hostun.yaml"))
+    sand["parameters"]["cap"] = {"enabled": True, "ocr": 2.0, "rho_c": 0.01}
+    cfg = C.config_from_dict({"sand": sand, "numerics": {"d_p_kPa": 10},
+                              "tests": [{"name": "iso", "initial": {"p_kPa": 100, "e0": 0.7},
+                                         "steps": [{"kind": "isotropic", "p_kPa": 400}]}]})
+    res = run_test(cfg, cfg.tests[0])
+    assert res.status == "completed", res.reason
+    p, e = res.data["p_kPa"].to_numpy(), res.data["e"].to_numpy()
+    slope = -np.diff(e) / np.diff(p)
+    pre, post = slope[p[1:] <= 195], slope[p[:-1] >= 210]
+    assert np.ptp(pre) / pre.mean() < 0.05  # elastic: nearly constant
+    assert post.mean() > 3 * pre.mean()
+    # the yield point sits at p = 2 p0: the slope changes between 190 and 210 kPa
+    mat = build_material(cfg, cfg.tests[0])
+    assert mat.params.cap and mat.params.ocr == 2.0
