@@ -294,13 +294,13 @@ def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
         # rate of convergence only, the converged state solves E = 0 exactly
         v0 = _re(v[0])
         E0 = _re(E[0])
-        Jm = np.empty((idx.size, nu, nu))
-        for k in range(nu):
-            hk = 1e-7 * np.maximum(np.abs(v0[:, k]), scales[k])
-            vk = v0.copy()
-            vk[:, k] += hk
-            Ek, _, _ = evalmap(real_args, vk[None])
-            Jm[:, :, k] = (_re(Ek[0]) - E0) / hk[:, None]
+        # all nu perturbations in one batched evaluation (leading axis k)
+        hk = 1e-7 * np.maximum(np.abs(v0), scales[None, :])  # (P, nu)
+        vk = np.repeat(v0[None], nu, axis=0)
+        ar = np.arange(nu)
+        vk[ar, :, ar] += hk.T
+        Ek, _, _ = evalmap(real_args, vk)
+        Jm = np.transpose((_re(Ek) - E0[None]) / hk.T[:, :, None], (1, 2, 0))
         Jm[collapsed] = np.eye(nu)
         try:
             dv = np.linalg.solve(Jm[None].astype(E.dtype), -E[..., None])[..., 0]

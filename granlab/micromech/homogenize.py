@@ -213,8 +213,16 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
         raise IncrementFailure(info.reason, info)
     rhs = np.zeros((n3 + 6, 6))
     rhs[n3:] = np.eye(6)
-    Y = _direction(J, rhs, "newton")
-    if Y is None or not np.all(np.isfinite(Y)) or np.linalg.cond(J) > 1e13:
+    Y = None
+    try:
+        lu = sla.lu_factor(J, check_finite=False)
+        # LAPACK's 1-norm condition estimate from the factors (cheap, unlike an SVD)
+        rcond, _ = sla.lapack.dgecon(lu[0], np.linalg.norm(J, 1), norm="1")
+        if rcond > 1e-13:
+            Y = sla.lu_solve(lu, rhs, check_finite=False)
+    except (np.linalg.LinAlgError, ValueError):
+        pass
+    if Y is None or not np.all(np.isfinite(Y)):
         Y = _direction(J, rhs, "min-norm")
     if Y is None:
         info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "singular tangent")
