@@ -48,7 +48,9 @@ def timed(c, repeats):
         t0 = time.perf_counter()
         res = run_test(c, c.tests[0])
         ts.append(time.perf_counter() - t0)
-        assert res.completed, res.reason
+        if not res.completed:
+            print(f"    FAILED: {res.reason}")
+            break
     return ts, res
 
 

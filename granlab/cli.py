@@ -147,6 +147,52 @@ def plot(
 
 
 @app.command()
+def convergence(
+    config: Path = typer.Argument(..., help="YAML config whose tests are studied."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder [default: outputs/<config>_convergence]."),
+    target: float = typer.Option(0.01, help="Error target (max relative error of q and of e) for the recommendation."),
+    d_eps: Optional[list[float]] = typer.Option(None, "--d-eps", help="Increments to sweep (repeatable)."),
+    rule: Optional[list[str]] = typer.Option(None, "--rule", help="Direction rules to sweep (repeatable)."),
+    reference_rule: str = typer.Option("lebedev_23", help="Direction rule of the reference solution."),
+    reference_d_eps: float = typer.Option(6.25e-5, help="Increment of the reference solution."),
+    repeats: int = typer.Option(1, help="Timing repeats per setting (the median is reported)."),
+):
+    """Error against run time: a reference per test, a sweep over increment, direction rule
+    and tolerance; writes convergence.csv and work-precision plots, names the fastest setting
+    under TARGET."""
+    import json
+
+    from .analysis.convergence import Sweep, fastest_under, study, work_precision_figure
+    from .micromech.directions import get_rule
+
+    cfg = _load(config)
+    for r in (rule or []) + [reference_rule]:
+        try:
+            get_rule(r)
+        except ValueError as exc:
+            _fail(f"--rule: {exc}")
+    sw = Sweep(d_eps=tuple(d_eps) if d_eps else Sweep.d_eps, rules=tuple(rule) if rule else Sweep.rules,
+               reference_rule=reference_rule, reference_d_eps=reference_d_eps, repeats=repeats)
+    out = out or Path("outputs") / f"{config.stem}_convergence"
+    out.mkdir(parents=True, exist_ok=True)
+    df, refs = study(cfg, sw, log=typer.echo)
+    df.to_csv(out / "convergence.csv", index=False, float_format="%.6g")
+    best = fastest_under(df, target)
+    (out / "reference.json").write_text(json.dumps(refs, indent=2))
+    for t in df["test"].unique():
+        fig = work_precision_figure(df, t)
+        fig.savefig(out / f"work_precision_{t}.png", dpi=130)
+    typer.echo(f"fastest setting with max errors of q and e <= {target:g}:")
+    for _, r in best.iterrows():
+        typer.echo(f"  {r['test']}: rule {r['rule']}, d_eps {r['d_eps']:g}, equilibrium_tol {r['equilibrium_tol']:g}: "
+                   f"{r['time_s']:.2f} s (q {r['err_q_max']:.2e}, e {r['err_e_max']:.2e})")
+    missing = set(df["test"]) - set(best["test"])
+    for t in sorted(missing):
+        typer.echo(f"  {t}: no setting of the sweep reaches the target")
+    typer.echo(f"results in {out}/")
+
+
+@app.command()
 def check(config: Path = typer.Argument(..., help="YAML config to validate.")):
     """Validate CONFIG (schema and physics) without running it."""
     cfg = _load(config)

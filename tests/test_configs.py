@@ -83,3 +83,36 @@ def test_cyclic_to_liquefaction():
     assert np.max(np.abs(d["q_kPa"])) <= 25 * 1.01
     assert np.sum(np.isclose(np.abs(d["q_kPa"]), 25.0, rtol=1e-5)) >= 10
     assert s["final_p_kPa"] < 0.5 * 100
+
+
+@pytest.mark.slow
+def test_karlsruhe_programmes_run_and_plot(tmp_path):
+    """The Karlsruhe programmes (provisional sand set) run, report NRMSE against the
+    measurements, and granlab plot lays the measured curves over the simulated ones."""
+    import json
+
+    import pandas as pd
+    from typer.testing import CliRunner
+
+    from granlab.cli import app
+    from granlab.plot import load_experiments, load_results, programme_figures
+
+    runner = CliRunner()
+    for name in ("karlsruhe_drained", "karlsruhe_undrained"):
+        out = tmp_path / name
+        r = runner.invoke(app, ["run", str(CONFIGS / f"{name}.yaml"), "--out", str(out)])
+        assert r.exit_code == 0, r.output
+        summary = json.loads((out / "summary.json").read_text())
+        for t in summary["tests"]:
+            assert t["status"] in ("completed", "liquefied")
+            assert all(np.isfinite(v) and v >= 0 for v in t["nrmse"].values()) and "q_kPa" in t["nrmse"]
+        r = runner.invoke(app, ["plot", str(out), "--out", str(tmp_path / f"{name}_fig")])
+        assert r.exit_code == 0, r.output
+        assert (tmp_path / f"{name}_fig" / "q_eps_a.png").stat().st_size > 10_000
+        summary, data = load_results(out)
+        figs = programme_figures(summary, data, load_experiments(summary))
+        ax = figs["q_eps_a"].axes[0]
+        first = summary["tests"][0]
+        meas = pd.read_csv(first["experiment"])
+        mk = [ln for ln in ax.lines if ln.get_label() == f"{first['name']} (measured)"][0]
+        assert np.allclose(mk.get_xdata(), 100 * meas["eps_a"]) and np.allclose(mk.get_ydata(), meas["q_kPa"])

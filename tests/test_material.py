@@ -89,6 +89,15 @@ def test_dense_hostun_through_peak_to_critical_state():
     assert rate(e, tail) < 0.2 * rate(e, soft)
     ec = mat.critical_void_ratio(p[-1])
     assert abs(e[-1] - ec) < 0.03
+    # halving the increment (1e-3 -> 5e-4) changes q by less than 1 % of the peak and e by
+    # less than 1e-3 beyond 1 % strain (first-order scheme: the measured changes are
+    # 0.2 % and 1e-4, see test_step_size_convergence)
+    half = drained_triaxial(mat, 100.0, 0.55, 5e-4, 500)
+    m = out[:, 0] >= 0.01
+    qh = np.interp(out[m, 0], half[:, 0], half[:, 2])
+    eh = np.interp(out[m, 0], half[:, 0], half[:, 3])
+    assert np.max(np.abs(q[m] - qh)) < 0.01 * q[ipk]
+    assert np.max(np.abs(e[m] - eh)) < 1e-3
 
 
 @pytest.mark.slow

@@ -1,0 +1,42 @@
+"""granlab convergence: the study's outputs and the error behaviour it must show."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import yaml
+from typer.testing import CliRunner
+
+from granlab import config as C
+from granlab.cli import app
+
+
+def test_convergence_command(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    sand = yaml.safe_load(open(C.REPO_SANDS / "hostun.yaml"))
+    cfg.write_text(yaml.safe_dump({"sand": sand, "tests": [
+        {"name": "small", "initial": {"p_kPa": 100, "e0": 0.6},
+         "steps": [{"kind": "triaxial", "until": {"eps_a": 0.02}}]}]}))
+    out = tmp_path / "conv"
+    r = CliRunner().invoke(app, ["convergence", str(cfg), "--out", str(out), "--d-eps", "2e-3", "--d-eps", "1e-3",
+                                 "--d-eps", "5e-4", "--rule", "bazant_oh_37", "--reference-rule", "bazant_oh_37",
+                                 "--reference-d-eps", "1.25e-4", "--target", "0.02"])
+    assert r.exit_code == 0, r.output
+    df = pd.read_csv(out / "convergence.csv")
+    assert set(df.columns) >= {"test", "rule", "d_eps", "equilibrium_tol", "time_s", "err_q_rms", "err_q_max",
+                               "err_e_rms", "err_e_max", "status"}
+    tri = df[(df["rule"] == "bazant_oh_37") & (df["equilibrium_tol"] == 1e-9)].sort_values("d_eps")
+    # same rule as the reference: only the time-integration error is left, and it
+    # shrinks with the increment (first order: about halves)
+    rms = tri["err_q_rms"].to_numpy()
+    assert np.all(np.diff(rms) > 0)
+    assert 1.3 < rms[1] / rms[0] < 3.5
+    # the tolerance sweep at the default increment: 1e-6 vs 1e-9 differ by far less than
+    # the discretisation error
+    tol = df[(df["d_eps"] == 5e-4) & (df["rule"] == "bazant_oh_37")]
+    assert len(tol) == 2 and np.ptp(tol["err_q_max"]) < 0.1 * tol["err_q_max"].max()
+    assert (out / "work_precision_small.png").stat().st_size > 5000
+    ref = json.loads((out / "reference.json").read_text())["small"]
+    # the reference checked against itself at twice its increment: smaller than any setting
+    assert ref["self_check_2x_d_eps"]["err_q_max"] < tri["err_q_max"].min()
+    assert "fastest setting" in r.output
