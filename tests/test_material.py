@@ -104,27 +104,29 @@ def test_dense_hostun_through_peak_to_critical_state():
 def test_step_size_convergence():
     """Halving the strain increment: dense Hostun (e0 = 0.6, p0 = 100 kPa), drained to 10 %.
 
-    Errors against a reference at d_eps = 1.25e-4, over eps_a >= 1 % (the first 1 %
-    holds the sharp peak near 0.2 %, resolved by a handful of increments only).
-    Measured (2026-12-14, printed by this test): L-inf error of q relative to the
-    peak 6.8e-3, 3.3e-3, 1.5e-3 and of e 5.3e-4, 2.5e-4, 1.1e-4 at d_eps = 2e-3,
-    1e-3, 5e-4 against a finer reference (6.25e-5): observed order 1.06-1.08,
-    first order as expected of the backward-Euler contact return with the
-    critical-state bounds taken at the start of each increment."""
+    The order comes from successive differences, which needs no reference solution:
+    for a scheme of order k, |y(d) - y(d/2)| / |y(d/2) - y(d/4)| -> 2^k.  Over eps_a >= 1 %
+    (the first 1 % holds the sharp peak near 0.2 %).  Measured (2026-12-14): against a
+    reference at d_eps = 6.25e-5 the L-inf errors of q were 0.33 %, 0.15 %, 0.066 % of the
+    peak at d_eps = 1e-3, 5e-4, 2.5e-4, and of e 2.5e-4, 1.1e-4, 4.8e-5: first order (1.1-1.2),
+    as expected of the backward-Euler contact return with the critical-state bounds taken
+    at the start of each increment.  (An increment of 2e-3 jumps across the peak in one
+    step and can land on another solution of the softening increment: 4 % error.)"""
     mat = Material.from_params(**HOSTUN)
     eps_end = 0.10
-    ref = drained_triaxial(mat, 100.0, 0.6, 1.25e-4, int(round(eps_end / 1.25e-4)))
-    errs = []
-    for d in (2e-3, 1e-3, 5e-4):
-        out = drained_triaxial(mat, 100.0, 0.6, d, int(round(eps_end / d)))
-        m = out[:, 0] >= 0.01
-        qi = np.interp(out[m, 0], ref[:, 0], ref[:, 2])
-        ei = np.interp(out[m, 0], ref[:, 0], ref[:, 3])
-        errs.append((np.max(np.abs(out[m, 2] - qi)) / np.max(ref[:, 2]), np.max(np.abs(out[m, 3] - ei))))
-    errs = np.array(errs)
-    order = np.log2(errs[:-1] / errs[1:])
-    print("q errors", errs[:, 0], "e errors", errs[:, 1], "orders (q, e)", order)
-    # first order; the reference's own error (~1/4 of the finest) raises the last ratio a little
-    assert np.all((order > 0.8) & (order < 1.6))
+    runs = {d: drained_triaxial(mat, 100.0, 0.6, d, int(round(eps_end / d))) for d in (1e-3, 5e-4, 2.5e-4)}
+    grid = runs[1e-3][:, 0]
+    m = grid >= 0.01
+
+    def at(d, col):
+        return np.interp(grid[m], runs[d][:, 0], runs[d][:, col])
+
+    qpk = runs[2.5e-4][:, 2].max()
+    dq = [np.max(np.abs(at(1e-3, 2) - at(5e-4, 2))) / qpk, np.max(np.abs(at(5e-4, 2) - at(2.5e-4, 2))) / qpk]
+    de = [np.max(np.abs(at(1e-3, 3) - at(5e-4, 3))), np.max(np.abs(at(5e-4, 3) - at(2.5e-4, 3)))]
+    order_q, order_e = np.log2(dq[0] / dq[1]), np.log2(de[0] / de[1])
+    print("successive differences q", dq, "e", de, "orders", order_q, order_e)
+    # first order: the ratio of successive differences is 2 (order 0.8-1.4 accepted)
+    assert 0.8 < order_q < 1.4 and 0.8 < order_e < 1.4
     # halving from 1e-3 to 5e-4 changes q by less than 0.5 % of the peak and e by less than 5e-4
-    assert errs[1, 0] < 5e-3 and errs[1, 1] < 5e-4
+    assert dq[0] < 5e-3 and de[0] < 5e-4
