@@ -6,8 +6,9 @@ particles together, delta_n > 0 brings them closer).  Local frame (n, s, t):
 ``al`` (..., 2) the back-ratio alpha, ``fn0`` the cap size (unused when the cap
 is off).
 
-One implementation of the equations (`_yield`, `_rate`, `_elastic`) serves both the
-integration of a displacement increment and its consistent tangent: the tangent
+One implementation of the equations (`_phi` for the normal law, `_yield`, `_normal_flow`,
+`_hardening`, `_cap_hardening`) serves both returns (open wedge, cap) and the consistent
+tangent: the tangent
 is obtained by complex-step differentiation of the very same integration
 (every operation below is complex-analytic on the path taken; all branch
 decisions are made on real parts), so it is the exact algorithmic tangent of
@@ -21,7 +22,8 @@ far below a typical increment, so explicit substepping is limited by stability
 (a trial with Sloan's modified Euler needed ~150 substeps per increment).
 The return is reduced to a few unknowns: the tangential flow is radial in the
 (s, t) plane, so the end direction s = unit(f_r^trial - f_n alpha) and the
-multiplier follow in closed form from (f_n, alpha, f_n0); the normal force obeys
+multiplier follow in closed form from (f_n, alpha) on the open wedge (with the cap the
+multiplier is an unknown, so the return is defined at the cap tip); the normal force obeys
 the exact closed form of the power law on its elastic part.  The remaining
 equations (normal law, hardening, cap) are solved by Newton per contact.
 Every loop is bounded; failures are reported, never hidden.
@@ -100,20 +102,6 @@ def _phi_inv(p: ContactParams, y):
     return np.where(above, (c * ya) ** (1.0 / (1.0 - p.ne)), p.f_floor + k_floor * (y - phi_floor))
 
 
-def _elastic(p: ContactParams, fn0, fr0, dn, dr, beta):
-    """Elastic state after the fraction beta of the displacement increment (dn, dr).
-
-    Exact for the hypo-elastic law along a straight path: f_n from the closed form
-    of the power law, f_r = f_r0 + k_rR (Delta f_n / Delta delta_n) Delta delta_r.
-    """
-    bn = beta * dn
-    fn = _phi_inv(p, _phi(p, fn0) + bn)
-    small = np.abs(_re(bn)) <= 1e-13 * p.f_ref / p.kn0
-    ksec = np.where(small, normal_stiffness(p, fn0), (fn - fn0) / np.where(small, 1.0, bn))
-    fr = fr0 + (p.krR * ksec * beta)[..., None] * dr
-    return fn, fr
-
-
 def _cap_g(p: ContactParams, fn, fn0):
     """Cap factor g = 1 - (f_n/f_n0)^n and its derivatives (1 without the cap)."""
     if not p.cap:
@@ -129,30 +117,6 @@ def _yield(p: ContactParams, fn, fr, al, fn0):
     g, _, _ = _cap_g(p, fn, fn0)
     scale = (p.m * _re(fn)) ** 2
     return _dot2(z, z) - (p.m * fn) ** 2 * g, scale
-
-
-def _dF_dbeta(p: ContactParams, fn, fr, al, fn0, dn, dr):
-    """Rate of F along the elastic path: grad F . (k_n dn, k_r dr) (raw gradient)."""
-    z = fr - fn[..., None] * al
-    g, dg_dfn, _ = _cap_g(p, fn, fn0)
-    kn = normal_stiffness(p, fn)
-    Fn = -2.0 * _dot2(al, z) - p.m**2 * (2.0 * fn * g + fn**2 * dg_dfn)
-    return Fn * kn * dn + 2.0 * p.krR * kn * _dot2(z, dr)
-
-
-def _yield_grad(p: ContactParams, fn, fr, al, fn0):
-    """Gradient of F divided by 2|z| (so that the open wedge gives the gradient of
-    |f_r - f_n alpha| - m f_n): returns (F_n, F_r, F_alpha, F_fn0, z, |z|)."""
-    z = fr - fn[..., None] * al
-    zn = _norm2(z)
-    zs = np.where(_re(zn) > 0, zn, 1.0)
-    g, dg_dfn, dg_dfn0 = _cap_g(p, fn, fn0)
-    Fn = (-2.0 * _dot2(al, z) - p.m**2 * (2.0 * fn * g + fn**2 * dg_dfn)) / (2.0 * zs)
-    Fr = z / zs[..., None]
-    Fa = -fn[..., None] * Fr
-    Ff0 = -(p.m**2) * fn**2 * dg_dfn0 / (2.0 * zs)
-    return Fn, Fr, Fa, Ff0, z, zs
-
 
 
 def _radius(p: ContactParams, fn, fn0):
