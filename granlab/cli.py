@@ -149,7 +149,7 @@ def plot(
 @app.command()
 def convergence(
     config: Path = typer.Argument(..., help="YAML config whose tests are studied."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder [default: outputs/<config>_convergence]."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<config>_convergence)."),
     target: float = typer.Option(0.01, help="Error target (max relative error of q and of e) for the recommendation."),
     d_eps: Optional[list[float]] = typer.Option(None, "--d-eps", help="Increments to sweep (repeatable)."),
     rule: Optional[list[str]] = typer.Option(None, "--rule", help="Direction rules to sweep (repeatable)."),
@@ -157,9 +157,10 @@ def convergence(
     reference_d_eps: float = typer.Option(6.25e-5, help="Increment of the reference solution."),
     repeats: int = typer.Option(1, help="Timing repeats per setting (the median is reported)."),
 ):
-    """Error against run time: a reference per test, a sweep over increment, direction rule
-    and tolerance; writes convergence.csv and work-precision plots, names the fastest setting
-    under TARGET."""
+    """Error against run time: sweep increment, direction rule and tolerance against a reference.
+
+    Writes convergence.csv, reference.json and a work-precision plot per test, and names the
+    fastest setting whose errors of q and e stay under TARGET."""
     import json
 
     from .analysis.convergence import Sweep, fastest_under, study, work_precision_figure
