@@ -4,7 +4,7 @@ sample through its peak, and step-size convergence."""
 import numpy as np
 import pytest
 
-from granlab.micromech import Material, Numerics
+from granlab.micromech import Material
 
 from .conftest import HOSTUN
 from .helpers import drained_triaxial

@@ -13,8 +13,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..micromech.voigt import q_invariant  # noqa: F401  (documentation link: q is signed)
-
 
 def nrmse(x_sim, y_sim, x_exp, y_exp) -> float | None:
     x_sim, y_sim = np.asarray(x_sim, float), np.asarray(y_sim, float)
