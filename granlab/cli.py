@@ -207,5 +207,10 @@ def convert(config: Path = typer.Argument(..., help="YAML config to expand.")):
     yaml.safe_dump(C.canonical(cfg), sys.stdout, sort_keys=False)
 
 
+from .calibrate.cli import calibrate_cmd  # noqa: E402
+
+app.command(name="calibrate")(calibrate_cmd)
+
+
 if __name__ == "__main__":  # pragma: no cover
     app()

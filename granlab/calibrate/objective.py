@@ -1,0 +1,130 @@
+"""The objective: simulate every selected test with a candidate parameter set and
+measure the distance of its curves to the measurements.
+
+Per test t and curve c, NRMSE_tc is :func:`granlab.analysis.compare.nrmse`: the
+simulation interpolated linearly in axial strain at the N_tc measured points of
+the strain range both curves cover, RMS of (simulation - measurement), divided
+by the measured range of the quantity there.  With weights w_c:
+
+* ``mean_nrmse`` (default): J = mean_t [ sum_c w_c NRMSE_tc / sum_c w_c ];
+* ``paper``: J = sqrt( sum_t sum_c w_c sum_i ((y_sim,i - y_meas,i) / R_tc)^2 )
+  = sqrt( sum_t sum_c w_c N_tc NRMSE_tc^2 ), the square root of the sum of the
+  squared normalised differences over every measured point.
+
+A candidate whose simulation fails (a test does not complete, a curve has no
+common strain range, an exception) gets J = penalty + |u - u_start| (u the
+normalised parameters), finite, so CMA-ES ranks it last and is drawn back to
+the start; never NaN.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+
+import numpy as np
+
+from .. import config as C
+from ..analysis.compare import nrmse, simulated_column
+from ..driver import run_test
+from .schema import Problem
+
+OK, FAILED = "ok", "failed"
+
+
+def values_of(problem: Problem, u) -> dict[str, float]:
+    """Normalised coordinates u in [0, 1]^n -> parameter values (YAML names)."""
+    return {p.name: p.from_unit(x) for p, x in zip(problem.params, u)}
+
+
+def start_unit(problem: Problem) -> np.ndarray:
+    return np.array([p.to_unit(p.start) for p in problem.params])
+
+
+def sand_with(problem: Problem, values: dict[str, float]) -> dict:
+    """The starting sand (as written) with the free parameters replaced."""
+    sand = {k: v for k, v in problem.sand_data.items()}
+    sand["parameters"] = {**problem.sand_data["parameters"], **{k: float(v) for k, v in values.items()}}
+    return sand
+
+
+def config_with(problem: Problem, values: dict[str, float]) -> C.Config:
+    d = C.canonical(problem.base)
+    d["sand"] = sand_with(problem, values)
+    cfg = C.config_from_dict(d, f"{problem.path} (candidate)")
+    cfg._base_dir = problem.base.base_dir
+    return cfg
+
+
+def _abscissae(sim, exp):
+    sgn = -1.0 if exp["eps_a"].iloc[-1] < 0 else 1.0  # extension tests: -eps_a, as compare() does
+    return sgn * sim["eps_a"].to_numpy(float), sgn * exp["eps_a"].to_numpy(float)
+
+
+def curve_errors(sim, exp, curves) -> dict[str, tuple[float | None, int]]:
+    """curve -> (NRMSE or None where there is no common range, number of measured points compared)."""
+    xs, xe = _abscissae(sim, exp)
+    lo, hi = max(xs.min(), xe.min()), min(xs.max(), xe.max())
+    n = int(np.sum((xe >= lo) & (xe <= hi)))
+    out = {}
+    for c in curves:
+        ys = simulated_column(sim, c)
+        out[c] = (None, 0) if ys is None else (nrmse(xs, ys, xe, exp[c].to_numpy(float)), n)
+    return out
+
+
+def combine(per_curve: dict[str, dict[str, tuple[float, int]]], weights: dict[str, float], form: str) -> tuple[float, dict]:
+    """(objective, per-test values) from test -> curve -> (NRMSE, N)."""
+    per_test = {}
+    if form == "mean_nrmse":
+        for t, cv in per_curve.items():
+            wsum = sum(weights[c] for c in cv)
+            per_test[t] = sum(weights[c] * e for c, (e, _) in cv.items()) / wsum
+        return float(np.mean(list(per_test.values()))), per_test
+    if form == "paper":
+        total = 0.0
+        for t, cv in per_curve.items():
+            s = sum(weights[c] * n * e * e for c, (e, n) in cv.items())
+            per_test[t] = math.sqrt(s)
+            total += s
+        return math.sqrt(total), per_test
+    raise ValueError(f"unknown objective form {form!r}; allowed: mean_nrmse, paper")
+
+
+def evaluate(problem: Problem, u) -> dict:
+    """One candidate: a plain dict with objective, per_test, status, reason, time_s.  Never raises
+    for a simulation problem."""
+    t0 = time.perf_counter()
+    u = np.asarray(u, float)
+    spec = problem.spec
+    weights = {c: w for c, w in spec.curves.items() if w > 0}
+    per_curve: dict = {}
+    reason = ""
+    try:
+        cfg = config_with(problem, values_of(problem, u))
+        for test in cfg.tests:
+            res = run_test(cfg, test)
+            if not res.completed:
+                reason = f"{test.name}: {res.status}: {res.reason}"
+                break
+            errs = curve_errors(res.data, problem.experiments[test.name], weights)
+            missing = [c for c, (e, _) in errs.items() if e is None or not math.isfinite(e)]
+            if missing:
+                reason = f"{test.name}: no common axial-strain range with the measurement for {', '.join(missing)}"
+                break
+            per_curve[test.name] = errs
+    except C.ConfigError as exc:
+        reason = f"invalid parameter set: {exc}"
+    except Exception as exc:  # noqa: BLE001 - a candidate must not stop the calibration
+        tb = traceback.extract_tb(exc.__traceback__)[-1]
+        reason = f"{type(exc).__name__}: {exc} (at {tb.filename.rsplit('/', 1)[-1]}:{tb.lineno})"
+    if not reason:
+        obj, per_test = combine(per_curve, weights, spec.objective)
+        if math.isfinite(obj):
+            return dict(objective=obj, per_test=per_test, status=OK, reason="", time_s=time.perf_counter() - t0)
+        reason = f"objective not finite ({obj})"
+    pen = float(spec.penalty + np.linalg.norm(u - start_unit(problem)))
+    per_test = {t: combine({t: cv}, weights, spec.objective)[0] for t, cv in per_curve.items()}
+    return dict(objective=pen, per_test=per_test, status=FAILED, reason=reason.replace("\n", " "),
+                time_s=time.perf_counter() - t0)

@@ -1,0 +1,277 @@
+"""The calibration config (pydantic v2, strict, frozen) and its loader.
+
+A calibration config names the sand to start from, the run config whose tests
+(with their ``experiment:`` entries) are fitted, which sand parameters are free
+(bounds and a ``linear`` or ``log`` scale), the curves and their weights, the
+objective, the CMA-ES settings and an optional numerics override.  Errors are
+:class:`granlab.config.ConfigError`: one line per problem naming the file, the
+field and the allowed range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import annotated_types as at
+import pandas as pd
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from .. import config as C
+
+CURVES = ("q_kPa", "sigma_ratio", "eps_v", "e", "p_kPa", "u_kPa")
+# sand parameters that are plain numbers of the `parameters:` block (YAML names)
+FREE_PARAMETERS = ("kn0_N_per_mm", "ne", "krR", "phi_c_deg", "e_ref", "lambda", "xi", "n_b", "n_d", "A_d", "h",
+                   "d50_mm", "m", "V", "X", "p_ref_kPa")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ParameterSpec(_Strict):
+    lower: float = Field(description="lower bound, in the unit of the parameter's name; within the sand field's range")
+    upper: float = Field(description="upper bound, in the unit of the parameter's name; within the sand field's range")
+    scale: Literal["linear", "log"] = Field(
+        "linear", description="search scale: linear, or log (stiffness-like parameters; needs lower > 0)")
+    start: float | None = Field(None, description="start value (default: the value in the sand), in [lower, upper]")
+
+
+class Optimizer(_Strict):
+    population: int | None = Field(None, ge=2, le=10000,
+                                   description="CMA-ES population size, range [2, 10000]; default 4 + 3 ln(n)")
+    sigma0: float = Field(0.3, gt=0, le=1, description="initial step size in normalised [0, 1] units, range (0, 1]")
+    budget: int = Field(300, ge=1, le=10_000_000, description="evaluations in all, range [1, 1e7]")
+    seed: int = Field(1, ge=0, le=2**32 - 1, description="random seed, range [0, 2^32 - 1]")
+    restarts: int = Field(0, ge=0, le=20, description="IPOP restarts (population doubled each), range [0, 20]")
+    tol_fun: float = Field(1e-9, gt=0, description="stop when the objective values of recent generations span less, range (0, inf)")
+    tol_x: float = Field(1e-7, gt=0, le=1, description="stop when the step size in normalised units falls below, range (0, 1]")
+
+
+class BestSets(_Strict):
+    k: int = Field(5, ge=1, le=1000, description="number of distinct best sets in best_sets.csv, range [1, 1000]")
+    min_distance: float = Field(0.1, ge=0, le=1, description="minimum normalised distance between them, range [0, 1]")
+
+
+class CalibrationConfig(_Strict):
+    title: str = ""
+    sand: str | None = Field(None, description="sand to start from: a name in configs/sands/ or a YAML path "
+                                               "(default: the run config's sand)")
+    run_config: str = Field(description="granlab run config whose tests carry experiment: entries (path relative "
+                                        "to this file)")
+    tests: list[str] | None = Field(None, min_length=1, description="names of the tests to fit (default: all with an experiment)")
+    parameters: dict[str, ParameterSpec] = Field(min_length=2, description="free sand parameters (at least 2) with bounds")
+    curves: dict[str, float] = Field(default_factory=lambda: {"q_kPa": 1.0, "eps_v": 1.0},
+                                     description="curve -> weight >= 0; curves: q_kPa, sigma_ratio, eps_v, e, p_kPa, u_kPa")
+    objective: Literal["mean_nrmse", "paper"] = Field(
+        "mean_nrmse", description="mean_nrmse (mean over tests of the weighted mean NRMSE) or paper "
+                                  "(sqrt of the weighted sum of squared normalised differences)")
+    penalty: float = Field(1000.0, gt=0, le=1e12, description="objective of a failed simulation (plus the "
+                                                              "normalised distance to the start), range (0, 1e12]")
+    optimizer: Optimizer = Optimizer()
+    numerics: dict[str, Any] | None = Field(None, description="overrides of the run config's numerics")
+    best_sets: BestSets = BestSets()
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str          # YAML name in the sand's parameters block (units in the name)
+    lower: float
+    upper: float
+    scale: str
+    start: float
+
+    def to_unit(self, v: float) -> float:
+        if self.scale == "log":
+            return (math.log(v) - math.log(self.lower)) / (math.log(self.upper) - math.log(self.lower))
+        return (v - self.lower) / (self.upper - self.lower)
+
+    def from_unit(self, u: float) -> float:
+        u = min(max(float(u), 0.0), 1.0)
+        if self.scale == "log":
+            return math.exp(math.log(self.lower) + u * (math.log(self.upper) - math.log(self.lower)))
+        return self.lower + u * (self.upper - self.lower)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Everything an evaluation needs (picklable: sent once to each worker)."""
+
+    path: str
+    spec: CalibrationConfig
+    base: C.Config                      # run config with the starting sand and the numerics override
+    sand_data: dict                     # the starting sand as written (YAML names, unset defaults left out)
+    sand_path: str
+    params: tuple[Parameter, ...]
+    experiments: dict                   # test name -> DataFrame of the measurement
+
+    @property
+    def names(self) -> list[str]:
+        return [p.name for p in self.params]
+
+    @property
+    def test_names(self) -> list[str]:
+        return [t.name for t in self.base.tests]
+
+
+def _field_bounds(name: str) -> tuple[float, bool, float, bool]:
+    """(lo, lo_inclusive, hi, hi_inclusive) of a sand parameter from its pydantic metadata."""
+    fields = C.SandParameters.model_fields
+    f = next(fi for n, fi in fields.items() if n == name or fi.alias == name)
+    lo, loi, hi, hii = -math.inf, False, math.inf, False
+    for m in f.metadata:
+        if isinstance(m, at.Gt):
+            lo, loi = float(m.gt), False
+        elif isinstance(m, at.Ge):
+            lo, loi = float(m.ge), True
+        elif isinstance(m, at.Lt):
+            hi, hii = float(m.lt), False
+        elif isinstance(m, at.Le):
+            hi, hii = float(m.le), True
+    return lo, loi, hi, hii
+
+
+def _range_text(b) -> str:
+    lo, loi, hi, hii = b
+    g = lambda v: "inf" if v == math.inf else ("-inf" if v == -math.inf else f"{v:g}")  # noqa: E731
+    return f"{'[' if loi else '('}{g(lo)}, {g(hi)}{']' if hii else ')'}"
+
+
+def _inside(v: float, b) -> bool:
+    lo, loi, hi, hii = b
+    return (v >= lo if loi else v > lo) and (v <= hi if hii else v < hi)
+
+
+def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Problem:
+    """Read and check a calibration config; load its run config, sand and experiments."""
+    from ..experiments import load_experiment
+
+    path = Path(path)
+    src = str(path)
+    data = C._read_yaml(path)
+    try:
+        spec = CalibrationConfig.model_validate(data)
+    except ValidationError as err:
+        raise C.ConfigError("\n".join(C._pydantic_lines(err, src, CalibrationConfig, data))) from None
+    base_dir = path.resolve().parent
+    errors: list[str] = []
+
+    # the run config with its tests and experiments
+    rc_path = base_dir / spec.run_config
+    if not rc_path.is_file():
+        raise C.ConfigError(f"{src}: run_config: file {rc_path} not found; allowed: a granlab run config "
+                            f"(path relative to {base_dir})")
+    try:
+        run_cfg = C.load_config(rc_path)
+    except C.ConfigError as exc:
+        raise C.ConfigError(f"{src}: run_config: {exc}") from None
+
+    # the starting sand
+    if spec.sand is not None:
+        try:
+            sp = C.find_sand(spec.sand, base_dir)
+        except FileNotFoundError as exc:
+            raise C.ConfigError(f"{src}: sand: {exc}") from None
+        sand_data = C._read_yaml(sp)
+        C.load_sand(sp)  # one-line errors of the sand file itself
+        sand_path = str(sp)
+    else:
+        sand_data = run_cfg.sand.model_dump(mode="json", by_alias=True, exclude_unset=True)
+        sand_path = f"{rc_path} (sand of the run config)"
+    sand = C.Sand.model_validate(sand_data)
+    sand_values = sand.parameters.model_dump(by_alias=True)
+
+    # free parameters: names, bounds inside the sand field's range, start inside the bounds
+    params = []
+    for name, ps in spec.parameters.items():
+        loc = f"parameters.{name}"
+        if name not in FREE_PARAMETERS:
+            errors.append(f"{src}: {loc}: unknown sand parameter; allowed: {', '.join(FREE_PARAMETERS)}")
+            continue
+        b = _field_bounds("lambda_" if name == "lambda" else name)
+        rtxt = _range_text(b)
+        bad = False
+        for which in ("lower", "upper"):
+            v = getattr(ps, which)
+            if not math.isfinite(v) or not _inside(v, b):
+                errors.append(f"{src}: {loc}.{which}: {v:g} is outside the allowed range of {name}, {rtxt}")
+                bad = True
+        if bad:
+            continue
+        if not ps.lower < ps.upper:
+            errors.append(f"{src}: {loc}: lower ({ps.lower:g}) must be below upper ({ps.upper:g}); "
+                          f"allowed: lower < upper within {rtxt}")
+            continue
+        if ps.scale == "log" and ps.lower <= 0:
+            errors.append(f"{src}: {loc}.lower: log scale needs lower > 0, got {ps.lower:g}; allowed: (0, {ps.upper:g})")
+            continue
+        start = ps.start if ps.start is not None else float(sand_values[name])
+        if not ps.lower <= start <= ps.upper:
+            origin = "start" if ps.start is not None else f"start (from the sand {sand_path})"
+            errors.append(f"{src}: {loc}.start: {origin} {start:g} is outside the bounds; "
+                          f"allowed: [{ps.lower:g}, {ps.upper:g}]")
+            continue
+        params.append(Parameter(name, float(ps.lower), float(ps.upper), ps.scale, float(start)))
+
+    # curves and weights
+    for cname, w in spec.curves.items():
+        if cname not in CURVES:
+            errors.append(f"{src}: curves.{cname}: unknown curve; allowed: {', '.join(CURVES)}")
+        elif not (math.isfinite(w) and w >= 0):
+            errors.append(f"{src}: curves.{cname}: weight {w:g}; allowed: [0, inf)")
+    if spec.curves and sum(w for w in spec.curves.values() if math.isfinite(w) and w > 0) <= 0:
+        errors.append(f"{src}: curves: every weight is zero; allowed: at least one weight > 0")
+    if not spec.curves:
+        errors.append(f"{src}: curves: empty; allowed: one or more of {', '.join(CURVES)} with weights")
+
+    # tests: selection, experiments, no cyclic steps
+    by_name = {t.name: t for t in run_cfg.tests}
+    if spec.tests is None:
+        chosen = [t for t in run_cfg.tests if t.experiment is not None]
+        if not chosen:
+            errors.append(f"{src}: tests: the run config {rc_path} has no test with an experiment; "
+                          f"allowed: tests with experiment: entries")
+    else:
+        chosen = []
+        for i, n in enumerate(spec.tests):
+            if n not in by_name:
+                errors.append(f"{src}: tests[{i}]: unknown test {n!r}; allowed: {', '.join(by_name)}")
+            elif by_name[n].experiment is None:
+                errors.append(f"{src}: tests[{i}]: test {n!r} has no experiment in {rc_path}; allowed: "
+                              f"{', '.join(k for k, t in by_name.items() if t.experiment is not None) or 'none'}")
+            elif n in [t.name for t in chosen]:
+                errors.append(f"{src}: tests[{i}]: test {n!r} is listed twice")
+            else:
+                chosen.append(by_name[n])
+    experiments: dict[str, pd.DataFrame] = {}
+    wanted = [c for c, w in spec.curves.items() if c in CURVES and w > 0]
+    for t in chosen:
+        if any(s.kind == "cyclic_triaxial" for s in t.steps):
+            errors.append(f"{src}: tests: test {t.name!r} is cyclic; allowed: monotonic tests (curves single-valued "
+                          f"in eps_a)")
+            continue
+        ex = t.experiment
+        df, _ = load_experiment(run_cfg.experiment_path(t), ex.columns, ex.units, ex.flip_sign)
+        for c in wanted:
+            if c not in df:
+                have = [k for k in CURVES if k in df]
+                errors.append(f"{src}: curves.{c}: the experiment of test {t.name!r} has no {c}; allowed: "
+                              f"{', '.join(have) or 'none'}")
+        experiments[t.name] = df
+    if errors:
+        raise C.ConfigError("\n".join(errors))
+
+    # the base run config: starting sand, selected tests, numerics override
+    d = C.canonical(run_cfg)
+    d["sand"] = sand_data
+    d["tests"] = [tt for tt in d["tests"] if tt["name"] in experiments]
+    num = dict(d["numerics"])
+    for override in (spec.numerics, numerics_extra):
+        num.update(override or {})
+    d["numerics"] = num
+    base = C.config_from_dict(d, f"{src} (run config {rc_path} with the calibration's sand and numerics)")
+    base._base_dir = run_cfg.base_dir
+    return Problem(path=src, spec=spec, base=base, sand_data=sand_data, sand_path=sand_path,
+                   params=tuple(params), experiments=experiments)
