@@ -89,6 +89,11 @@ class NumericsConfig(_Strict):
     rule: str = Field("bazant_oh_37", description="contact-direction rule: bazant_oh_21|33|37 or lebedev_<order>")
     d_eps: float = Field(5e-4, gt=0, le=0.05, description="strain increment of strain-driven steps [-], range (0, 0.05]")
     d_p_kPa: float = Field(10.0, gt=0, description="mean-stress increment of isotropic steps [kPa]")
+    step_control: Literal["fixed", "adaptive"] = Field(
+        "fixed", description="fixed: increments of d_eps (d_p_kPa); adaptive: the driver picks each increment "
+        "from a local error estimate so that it stays below error_tol, with d_eps (d_p_kPa) the largest")
+    error_tol: float = Field(1e-3, gt=0, le=0.1, description="adaptive increments: local error per increment, "
+                             "relative to p [-], range (0, 0.1]")
     equilibrium_tol: float = Field(1e-9, gt=0, le=1e-3, description="material Newton: max |R| / mean f_n, range (0, 1e-3]")
     control_tol: float = Field(1e-6, gt=0, le=1e-3, description="mixed control: residual relative to p, range (0, 1e-3]")
     contact_tol: float = Field(1e-11, gt=0, le=1e-6, description="contact return: scaled residual, range (0, 1e-6]")
@@ -247,12 +252,43 @@ class ExperimentRef(_Strict):
     flip_sign: list[str] | None = Field(None, description="quantities whose sign is flipped (compression-negative files)")
 
 
+class AnisotropyDiagnostics(_Strict):
+    """Per-step fabric and anisotropy measures (model.md section 7, docs/anisotropy.md)."""
+
+    kind: Literal["anisotropy"] = "anisotropy"
+    K_c_alpha: float = Field(0.41, gt=0, description="K_c = alpha p'^zeta (p' in kPa): alpha [-], seed 001 Eq. 10")
+    K_c_zeta: float = Field(0.894, gt=0, le=2, description="K_c = alpha p'^zeta (p' in kPa): zeta [-], range (0, 2], seed 001 Eq. 10")
+
+
 class TestConfig(_Strict):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-]+$", description="test name (letters, digits, _ . -)")
     omega_deg: float = Field(0.0, ge=-180, le=180, description="angle between axial load and deposition direction [deg]")
     initial: Initial
     steps: list[Step] = Field(min_length=1)
     experiment: ExperimentRef | None = None
+    diagnostics: list[AnisotropyDiagnostics] = Field(
+        default_factory=list, max_length=1,
+        description="extra per-step measures: [anisotropy] (or [{kind: anisotropy, K_c_alpha, K_c_zeta}]); "
+                    "default none")
+    rose_at_eps_a: list[float] = Field(
+        default_factory=lambda: [0.0, 0.01, 0.1], max_length=12,
+        description="|axial strains| [-] at which contact states are kept for rose diagrams (diagnostics only), "
+                    "each in [0, 1]")
+
+    @field_validator("diagnostics", mode="before")
+    @classmethod
+    def _diag_names(cls, v):
+        if isinstance(v, list):
+            return [{"kind": x} if isinstance(x, str) else x for x in v]
+        return v
+
+    @field_validator("rose_at_eps_a")
+    @classmethod
+    def _rose_range(cls, v: list[float]) -> list[float]:
+        bad = [x for x in v if not 0.0 <= x <= 1.0]
+        if bad:
+            raise ValueError(f"rose_at_eps_a: {bad[0]} is out of range; allowed: [0, 1] (|axial strain|)")
+        return sorted(set(v))
 
 
 class Config(_Strict):

@@ -2,9 +2,11 @@
 
     M . d_sigma + N . d_eps = b        (Voigt, stress in kPa, tensor-shear strains)
 
-solved for the strain increment with the material's tangent D (Newton on the
-restriction residual).  The material is any object with
-``update(state, d_eps) -> (sigma_kPa, state, D_kPa, info)``.
+solved for the strain increment.  A material with ``update_mixed(state, control,
+d_eps_guess)`` (granlab's) solves the restriction inside its own Newton, together with
+the contact equilibrium; any other object with
+``update(state, d_eps) -> (sigma_kPa, state, D_kPa, info)`` is driven by an outer Newton
+on the restriction residual with its tangent D.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..micromech.homogenize import IncrementFailure
+from ..micromech.homogenize import Control, IncrementFailure
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,15 @@ def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess:
     # restriction residuals are scaled to relative stress (by p) and to strain
     scale = np.where(srow, p, 1e-3)
     deps = _solve6(r.M @ D_guess + r.N, r.b, srow)
+    if hasattr(material, "update_mixed"):
+        # the restriction joins the material's own Newton: one solve per increment
+        try:
+            deps, sig, new, D, info = material.update_mixed(state, Control(r.M, r.N, r.b, scale, tol), deps)
+        except IncrementFailure as exc:
+            raise ControlFailure(f"material point: {exc.reason}") from None
+        res = r.M @ (sig - sigma_kPa) + r.N @ deps - r.b
+        return deps, sig, new, D, ControlInfo(1, info.iterations, info.residual,
+                                              float(np.max(np.abs(res) / scale)))
     inner = 0
     prev = np.inf
     base = None  # last evaluated strain increment, for backtracking

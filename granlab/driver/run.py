@@ -39,6 +39,7 @@ class Result:
     reason: str = ""
     run_time_s: float = 0.0
     meta: dict = field(default_factory=dict)
+    snapshots: list = field(default_factory=list)  # diagnostics: per-direction contact data at rose strains
 
     @property
     def completed(self) -> bool:
@@ -93,6 +94,19 @@ def _crossed(target, v0, v_old, v_new) -> bool:
     return np.sign(target - v_new) != side
 
 
+MIN_ADAPTIVE_FRACTION = 1e-4  # adaptive increments: the smallest, relative to d_eps (d_p_kPa)
+MAX_REJECTIONS = 12  # adaptive increments: retries of one increment with a smaller size
+
+
+def local_error(dsig, deps, D_start, p_kPa) -> float:
+    """Local error estimate of one backward-Euler increment, relative to p.
+
+    Backward Euler takes the stress increment with the tangent at the end of the
+    increment, forward Euler would take D_start d_eps; both are first order and their
+    difference is twice the leading local error term, (1/2) d^2 sigma/d eps^2 h^2."""
+    return 0.5 * float(np.max(np.abs(dsig - D_start @ deps))) / max(abs(p_kPa), 1.0)
+
+
 class _StepDone(Exception):
     pass
 
@@ -110,7 +124,12 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
     any_cyclic = any(isinstance(s, C.CyclicTriaxialStep) for s in test.steps)
     any_b = any(isinstance(s, C.TrueTriaxialStep) for s in test.steps)
     rows: list[dict] = []
-    stats = dict(increments=0, cutbacks=0, outer_iterations=0)
+    stats = dict(increments=0, cutbacks=0, rejected=0, outer_iterations=0)
+
+    diag = test.diagnostics[0] if test.diagnostics else None
+    rose, snaps = list(test.rose_at_eps_a), []
+    if diag is not None:
+        from ..analysis import anisotropy as _an
 
     def record(step_i, iters, resid, q):
         row = {"step": step_i + 1}
@@ -125,6 +144,10 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
             row["cycle"] = q["cycle"]
         row["iterations"] = iters
         row["residual"] = resid
+        if diag is not None:
+            row.update(_an.model_diagnostics(mat, state, diag.K_c_alpha, diag.K_c_zeta))
+            while rose and abs(q["eps_a"]) >= rose[0] - 1e-9:
+                snaps.append(dict(eps_a=q["eps_a"], target=rose.pop(0), **_an.rose_data(mat, state)))
         rows.append(row)
 
     record(-1, 0, 0.0, quantities(ctx.sigma, ctx.eps, ctx.e, ctx))
@@ -150,7 +173,10 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                     if tv is not None and k in q_start and tv == q_start[k]:
                         raise TestFailure(si, kind, {**q_start}, f"until.{k} = {tv} is met at the step start")
             h_nom = P.nominal_increment(step, num)
+            adaptive = num.step_control == "adaptive" and P.drive_kind(step) != P.RAMP
+            h_min = MIN_ADAPTIVE_FRACTION * h_nom
             h = h_nom
+            err = 0.0
             n_inc = 0
             while True:
                 if n_inc >= num.max_increments:
@@ -173,11 +199,11 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                     if rem <= h_try * (1 + 1e-9):
                         h_try = rem
                 cut = 0
+                rejected = 0
                 while True:
                     try:
                         r = P.restriction(step, ctx, h_try)
                         deps, sig, new, Dn, cinfo = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
-                        break
                     except ControlFailure as exc:
                         cut += 1
                         stats["cutbacks"] += 1
@@ -186,6 +212,16 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                                               f"(increment {h_try:.3g})") from None
                         h_try *= 0.5
                         last = False
+                        continue
+                    if not adaptive:
+                        break
+                    err = local_error(sig - ctx.sigma, deps, D, q_old["p_kPa"])
+                    if err <= num.error_tol or h_try <= h_min or rejected >= MAX_REJECTIONS:
+                        break
+                    rejected += 1
+                    stats["rejected"] += 1
+                    h_try = max(h_min, h_try * max(0.2, 0.9 * (num.error_tol / err) ** 0.5))
+                    last = False
                 q_new = quantities(sig, ctx.eps + deps, new.e, ctx)
                 # events: end conditions and cyclic reversals, landed by interpolation
                 events = []
@@ -236,7 +272,12 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                 stats["outer_iterations"] += cinfo.outer
                 q_now = quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
                 record(si, cinfo.inner, cinfo.residual, q_now)
-                h = min(h_nom, h * 1.5) if cut == 0 else h_try
+                if adaptive:
+                    # the error of backward Euler grows with the square of the increment
+                    grow = 2.0 if err <= 0.0 else min(2.0, 0.9 * (num.error_tol / err) ** 0.5)
+                    h = float(np.clip(h_try * grow, h_min, h_nom))
+                else:
+                    h = min(h_nom, h * 1.5) if cut == 0 else h_try
                 if q_now["p_kPa"] < num.liquefaction_p_kPa:
                     status, reason = LIQUEFIED, f"p fell below {num.liquefaction_p_kPa} kPa in step {si + 1}"
                     raise _StepDone
@@ -266,4 +307,4 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
         status, reason = FAILED, str(exc)
     df = pd.DataFrame(rows)
     run_time = time.perf_counter() - t0
-    return Result(test.name, df, status, reason, run_time, meta=stats)
+    return Result(test.name, df, status, reason, run_time, meta=stats, snapshots=snaps)

@@ -1,18 +1,10 @@
-"""The SANISAND-type contact law of the paper (Eqs. 2-7), vectorised over contacts.
+"""The SANISAND-type contact law of the paper (Eqs. 2-7), compiled per contact.
 
 Units: force N, displacement mm.  Compression positive (f_n > 0 presses the
 particles together, delta_n > 0 brings them closer).  Local frame (n, s, t):
 ``fn`` is the normal force, ``fr`` (..., 2) the tangential force in (s, t),
 ``al`` (..., 2) the back-ratio alpha, ``fn0`` the cap size (unused when the cap
 is off).
-
-One implementation of the equations (`_phi` for the normal law, `_yield`, `_normal_flow`,
-`_hardening`, `_cap_hardening`) serves both returns (open wedge, cap) and the consistent
-tangent: the tangent
-is obtained by complex-step differentiation of the very same integration
-(every operation below is complex-analytic on the path taken; all branch
-decisions are made on real parts), so it is the exact algorithmic tangent of
-the scheme to round-off.
 
 Integration of one displacement increment from a committed state: an implicit
 (backward Euler) elastic-predictor / plastic-corrector return.  The contact law
@@ -26,6 +18,14 @@ multiplier follow in closed form from (f_n, alpha) on the open wedge (with the c
 multiplier is an unknown, so the return is defined at the cap tip); the normal force obeys
 the exact closed form of the power law on its elastic part.  The remaining
 equations (normal law, hardening, cap) are solved by Newton per contact.
+
+One implementation of each equation (`_phi` for the normal law, `_normal_flow`,
+`_hardening`, `_cap_hardening`, the two residual maps) is compiled by numba twice: for
+real numbers (the return itself) and for complex numbers.  Every operation is
+complex-analytic on the path taken and all branch decisions are made on real parts, so
+complex-step differentiation of the same code gives exact derivatives to round-off:
+the Jacobian of the local Newton, and the algorithmic tangent through the implicit
+function theorem at the converged return (d v/d delta = -J_v^-1 dE/d delta).
 Every loop is bounded; failures are reported, never hidden.
 """
 
@@ -33,9 +33,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
 COMPLEX_STEP = 1e-30
+
+_jit = nb.njit(cache=True, nogil=True)
+
+# layout of the packed parameter vector
+(KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HSCALED, CAP, NCAP, RHOC, TOL, SUBSTEPS,
+ MAXIT) = range(18)
+# status codes of the compiled kernel
+_ELASTIC, _PLASTIC, _OPEN, _SINGULAR, _NOCONV = 0, 1, 2, -1, -2
 
 
 @dataclass(frozen=True)
@@ -59,249 +68,433 @@ class ContactParams:
     substeps: int = 1  # equal sub-increments of one displacement increment
     max_iter: int = 60
 
+    def packed(self) -> np.ndarray:
+        return np.array([self.kn0, self.ne, self.krR, self.f_ref, self.f_floor, self.m, self.A_d,
+                         self.h, self.V, self.X, self.l, float(self.h_scaled), float(self.cap),
+                         self.n_cap, self.rho_c, self.tol, float(max(1, int(self.substeps))),
+                         float(self.max_iter)])
+
 
 class ContactFailure(RuntimeError):
     """The contact integration could not proceed (reason in the message)."""
 
 
-def _re(x):
-    return np.real(x)
-
-
-def _norm2(z):
-    """Complex-analytic Euclidean norm of the last axis (length 2)."""
-    return np.sqrt(z[..., 0] * z[..., 0] + z[..., 1] * z[..., 1])
-
-
-def _dot2(a, b):
-    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
-
-
 def normal_stiffness(p: ContactParams, fn):
-    """k_n = k_n0 (f_n / f_ref)^n_e with f_n floored at f_floor."""
-    f = np.where(_re(fn) > p.f_floor, fn, p.f_floor)
-    return p.kn0 * (f / p.f_ref) ** p.ne
+    """k_n = k_n0 (f_n / f_ref)^n_e with f_n floored at f_floor (NumPy, real arrays)."""
+    return _kn_array(p.packed(), np.asarray(fn, dtype=float))
 
 
-def _phi(p: ContactParams, f):
-    """Normal 'potential': d(phi)/df = 1/k_n(f); linear below the floor."""
-    c = (1.0 - p.ne) * p.kn0 * p.f_ref ** (-p.ne)
-    k_floor = p.kn0 * (p.f_floor / p.f_ref) ** p.ne
-    phi_floor = p.f_floor ** (1.0 - p.ne) / c
-    above = _re(f) >= p.f_floor
-    fa = np.where(above, f, p.f_floor)
-    return np.where(above, fa ** (1.0 - p.ne) / c, phi_floor + (f - p.f_floor) / k_floor)
+# ---------------------------------------------------------------- the equations
+@_jit
+def _kn(pp, fn):
+    """k_n = k_n0 (f_n / f_ref)^n_e, f_n floored at f_floor."""
+    f = fn if fn.real > pp[FFLOOR] else pp[FFLOOR] + 0.0 * fn
+    return pp[KN0] * (f / pp[FREF]) ** pp[NE]
 
 
-def _phi_inv(p: ContactParams, y):
-    c = (1.0 - p.ne) * p.kn0 * p.f_ref ** (-p.ne)
-    k_floor = p.kn0 * (p.f_floor / p.f_ref) ** p.ne
-    phi_floor = p.f_floor ** (1.0 - p.ne) / c
-    above = _re(y) >= phi_floor
-    ya = np.where(above, y, phi_floor)
-    return np.where(above, (c * ya) ** (1.0 / (1.0 - p.ne)), p.f_floor + k_floor * (y - phi_floor))
+@_jit
+def _kn_array(pp, fn):
+    out = np.empty_like(fn)
+    for i in range(fn.size):
+        out.flat[i] = _kn(pp, fn.flat[i])
+    return out
 
 
-def _cap_g(p: ContactParams, fn, fn0):
-    """Cap factor g = 1 - (f_n/f_n0)^n and its derivatives (1 without the cap)."""
-    if not p.cap:
-        one = np.ones_like(fn)
-        return one, 0.0 * fn, 0.0 * fn
-    ratio = (fn / fn0) ** p.n_cap
-    return 1.0 - ratio, -p.n_cap * ratio / fn, p.n_cap * ratio / fn0
+@_jit
+def _phi_consts(pp):
+    c = (1.0 - pp[NE]) * pp[KN0] * pp[FREF] ** (-pp[NE])
+    k_floor = pp[KN0] * (pp[FFLOOR] / pp[FREF]) ** pp[NE]
+    return c, k_floor, pp[FFLOOR] ** (1.0 - pp[NE]) / c
 
 
-def _yield(p: ContactParams, fn, fr, al, fn0):
-    """F = |f_r - f_n alpha|^2 - m^2 f_n^2 g (paper Eq. 3, vector form), and its scale."""
-    z = fr - fn[..., None] * al
-    g, _, _ = _cap_g(p, fn, fn0)
-    scale = (p.m * _re(fn)) ** 2
-    return _dot2(z, z) - (p.m * fn) ** 2 * g, scale
+@_jit
+def _phi(pp, f):
+    """Normal 'potential' of the power law: d(phi)/df = 1/k_n(f); linear below the floor."""
+    c, k_floor, phi_floor = _phi_consts(pp)
+    if f.real >= pp[FFLOOR]:
+        return f ** (1.0 - pp[NE]) / c
+    return phi_floor + (f - pp[FFLOOR]) / k_floor
 
 
-def _radius(p: ContactParams, fn, fn0):
-    """Yield-surface radius r_s in eta-space: m sqrt(g)."""
-    g, _, _ = _cap_g(p, fn, fn0)
-    g = np.where(_re(g) > 1e-12, g, 1e-12)
-    return p.m * np.sqrt(g)
+@_jit
+def _phi_inv(pp, y):
+    c, k_floor, phi_floor = _phi_consts(pp)
+    if y.real >= phi_floor:
+        return (c * y) ** (1.0 / (1.0 - pp[NE]))
+    return pp[FFLOOR] + k_floor * (y - phi_floor)
 
 
-def _secant(p: ContactParams, fn_a, fn):
-    """Secant normal stiffness between fn_a and fn on the elastic law."""
-    dphi = _phi(p, fn) - _phi(p, fn_a)
-    small = np.abs(_re(dphi)) <= 1e-13 * p.f_ref / p.kn0
-    return np.where(small, normal_stiffness(p, fn_a), (fn - fn_a) / np.where(small, 1.0, dphi)), dphi
+@_jit
+def _cap_g(pp, fn, fn0):
+    """Cap factor g = 1 - (f_n/f_n0)^n (1 without the cap)."""
+    if pp[CAP] == 0.0:
+        return 1.0 + 0.0 * fn
+    return 1.0 - (fn / fn0) ** pp[NCAP]
 
 
-def _normal_flow(p: ContactParams, al, qv, r_ef, ad):
+@_jit
+def _radius(pp, fn, fn0):
+    """Yield-surface radius r_s in eta-space: m sqrt(g) (paper Eq. 3, vector form)."""
+    g = _cap_g(pp, fn, fn0)
+    if g.real <= 1e-12:
+        g = 1e-12 + 0.0 * g
+    return pp[M] * g ** 0.5
+
+
+@_jit
+def _secant(pp, fn_a, fn):
+    """Secant normal stiffness between fn_a and fn on the elastic law, and d(phi)."""
+    dphi = _phi(pp, fn) - _phi(pp, fn_a)
+    if abs(dphi.real) <= 1e-13 * pp[FREF] / pp[KN0]:
+        return _kn(pp, fn_a) + 0.0 * dphi, dphi
+    return (fn - fn_a) / dphi, dphi
+
+
+@_jit
+def _normal_flow(pp, a1, a2, q1, q2, r_ef, ad):
     """Plastic normal displacement per unit multiplier (paper Eq. 4), with
-    qv = r_ef s = (f_r - f_n alpha)/f_n:  D r_ef + exp(-V r_ef), D = A_d (ad - alpha.s)."""
-    return p.A_d * (ad * r_ef - _dot2(al, qv)) + np.exp(-p.V * r_ef)
+    q = r_ef s = (f_r - f_n alpha)/f_n:  D r_ef + exp(-V r_ef), D = A_d (ad - alpha.s)."""
+    return pp[AD] * (ad * r_ef - (a1 * q1 + a2 * q2)) + np.exp(-pp[V] * r_ef)
 
 
-def _hardening(p: ContactParams, fn, al, qv, r_ef, ab):
+@_jit
+def _hardening(pp, fn, a1, a2, q1, q2, r_ef, ab):
     """d alpha per unit multiplier (paper Eq. 5): h_eff r_ef (ab s - alpha)."""
-    kn = normal_stiffness(p, fn)
-    h_eff = p.h * kn / fn if p.h_scaled else p.h + 0.0 * fn
-    return h_eff[..., None] * (ab * qv - r_ef[..., None] * al)
+    if pp[HSCALED] != 0.0:
+        h_eff = pp[H] * _kn(pp, fn) / fn
+    else:
+        h_eff = pp[H] + 0.0 * fn
+    return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
 
 
-def _cap_hardening(p: ContactParams, f0, Rn):
+@_jit
+def _cap_hardening(pp, f0, Rn):
     """d f_n0 per unit multiplier: f_n0 <R_n> / (rho_c l)."""
-    return f0 * np.where(_re(Rn) > 0, Rn, 0.0) / (p.rho_c * p.l)
+    r = Rn if Rn.real > 0 else 0.0 * Rn
+    return f0 * r / (pp[RHOC] * pp[L])
 
 
-def _trial_z(p: ContactParams, fn_a, fr_a, f0_a, dr, fn, al):
-    """Elastic secant stiffnesses and the trial tangential force relative to f_n alpha."""
-    ksec, dphi = _secant(p, fn_a, fn)
-    kr = p.krR * ksec
-    eta_a = fr_a / fn_a[..., None]
-    expo_X = p.X * np.exp(-p.V * _radius(p, fn_a, f0_a))
-    ztr = fr_a + kr[..., None] * (dr - expo_X[..., None] * eta_a) - fn[..., None] * al
-    return ztr, kr, dphi
+@_jit
+def _trial(pp, x, d, xo):
+    """Elastic trial (exact for the power law along the increment): x -> xo."""
+    fn_t = _phi_inv(pp, _phi(pp, x[0]) + d[0])
+    ksec, _ = _secant(pp, x[0], fn_t)
+    xo[0] = fn_t
+    xo[1] = x[1] + pp[KRR] * ksec * d[1]
+    xo[2] = x[2] + pp[KRR] * ksec * d[2]
+    xo[3] = x[3]
+    xo[4] = x[4]
+    xo[5] = x[5]
 
 
-def _return_map(p: ContactParams, fn_a, fr_a, al_a, f0_a, dn, dr, fn, al, f0, ab, ad):
-    """Open wedge.  Given trial unknowns (fn, alpha), the derived end state and the
-    residuals of the backward-Euler return: the tangential flow is radial, so
-    s = unit(z_trial) and the multiplier follows from |z| = m f_n in closed form."""
-    ztr, kr, dphi = _trial_z(p, fn_a, fr_a, f0_a, dr, fn, al)
-    rho = _norm2(ztr)
-    rho_s = np.where(_re(rho) > 0, rho, 1.0)
-    s = ztr / rho_s[..., None]
-    rs = _radius(p, fn, f0)
-    lam = (rho - rs * fn) / (kr * rs)
-    qv = rs[..., None] * s
-    Rn = _normal_flow(p, al, qv, rs, ad)
-    E1 = (dphi - (dn - lam * Rn)) * (normal_stiffness(p, fn_a) / fn_a)
-    E2 = al - al_a - lam[..., None] * _hardening(p, fn, al, qv, rs, ab)
-    fr = fn[..., None] * (al + qv)
-    return np.stack([E1, E2[..., 0], E2[..., 1]], axis=-1), fr, lam
+@_jit
+def _residual(pp, x, d, v, ab, ad, E, out):
+    """Backward-Euler return from the committed state x = (f_n, f_r, alpha, f_n0) under
+    the increment d = (d_n, d_r), at the trial unknowns v.
+
+    Open wedge, v = (f_n, alpha): s = unit(z_trial) and the multiplier follow from
+    |z| = r_s f_n in closed form.  Capped surface, v = (f_n, alpha, f_n0, multiplier):
+    z = z_trial / (1 + k_r lam / f_n), which stays defined at the cap tip.
+    Writes the residuals E and the end state out = (f_n, f_r, alpha, f_n0, lam)."""
+    fn_a, f0_a = x[0], x[5]
+    fn, a1, a2 = v[0], v[1], v[2]
+    ksec, dphi = _secant(pp, fn_a, fn)
+    kr = pp[KRR] * ksec
+    expo = pp[X] * np.exp(-pp[V] * _radius(pp, fn_a, f0_a))
+    z1 = x[1] + kr * (d[1] - expo * x[1] / fn_a) - fn * a1
+    z2 = x[2] + kr * (d[2] - expo * x[2] / fn_a) - fn * a2
+    scale_n = _kn(pp, fn_a) / fn_a
+    if pp[CAP] == 0.0:
+        f0 = f0_a + 0.0 * fn
+        rho = (z1 * z1 + z2 * z2) ** 0.5
+        rho_s = rho if rho.real > 0 else 1.0 + 0.0 * rho
+        rs = _radius(pp, fn, f0)
+        lam = (rho - rs * fn) / (kr * rs)
+        q1 = rs * z1 / rho_s
+        q2 = rs * z2 / rho_s
+        r_ef = rs
+        fr1 = fn * (a1 + q1)
+        fr2 = fn * (a2 + q2)
+    else:
+        f0, lam = v[3], v[4]
+        fac = 1.0 + kr * lam / fn
+        z1 = z1 / fac
+        z2 = z2 / fac
+        q1 = z1 / fn
+        q2 = z2 / fn
+        r_ef = (q1 * q1 + q2 * q2) ** 0.5
+        fr1 = fn * a1 + z1
+        fr2 = fn * a2 + z2
+    Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
+    h1, h2 = _hardening(pp, fn, a1, a2, q1, q2, r_ef, ab)
+    E[0] = (dphi - (d[0] - lam * Rn)) * scale_n
+    E[1] = a1 - x[3] - lam * h1
+    E[2] = a2 - x[4] - lam * h2
+    if pp[CAP] != 0.0:
+        E[3] = (f0 - f0_a - lam * _cap_hardening(pp, f0, Rn)) / f0_a
+        E[4] = (z1 * z1 + z2 * z2 - (pp[M] * fn) ** 2 * _cap_g(pp, fn, f0)) / (pp[M] * fn_a) ** 2
+    out[0] = fn
+    out[1] = fr1
+    out[2] = fr2
+    out[3] = a1
+    out[4] = a2
+    out[5] = f0
+    out[6] = lam
 
 
-def _return_map_cap(p: ContactParams, fn_a, fr_a, al_a, f0_a, dn, dr, fn, al, f0, lam, ab, ad):
-    """Capped surface.  Unknowns (fn, alpha, fn0, multiplier); the tangential flow is
-    still radial, z = z_trial / (1 + k_r lam / f_n), which stays defined at the cap
-    tip (z -> 0, pure compaction)."""
-    ztr, kr, dphi = _trial_z(p, fn_a, fr_a, f0_a, dr, fn, al)
-    z = ztr / (1.0 + kr * lam / fn)[..., None]
-    qv = z / fn[..., None]
-    r_ef = _norm2(qv)
-    Rn = _normal_flow(p, al, qv, r_ef, ad)
-    g, _, _ = _cap_g(p, fn, f0)
-    E1 = (dphi - (dn - lam * Rn)) * (normal_stiffness(p, fn_a) / fn_a)
-    E2 = al - al_a - lam[..., None] * _hardening(p, fn, al, qv, r_ef, ab)
-    E3 = (f0 - f0_a - lam * _cap_hardening(p, f0, Rn)) / f0_a
-    E4 = (_dot2(z, z) - (p.m * fn) ** 2 * g) / (p.m * fn_a) ** 2
-    fr = fn[..., None] * al + z
-    return np.stack([E1, E2[..., 0], E2[..., 1], E3, E4], axis=-1), fr, lam
+# ------------------------------------------------------------------ the kernel
+@_jit
+def _solve_small(A, B, n, k):
+    """Solve A[:n,:n] Y = B[:n,:k] in place (Gauss, partial pivoting); B holds Y.
+    Returns False if A is singular or not finite."""
+    for c in range(n):
+        piv = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[piv, c]):
+                piv = r
+        if not abs(A[piv, c]) > 1e-300:
+            return False
+        if piv != c:
+            for j in range(n):
+                A[c, j], A[piv, j] = A[piv, j], A[c, j]
+            for j in range(k):
+                B[c, j], B[piv, j] = B[piv, j], B[c, j]
+        for r in range(c + 1, n):
+            f = A[r, c] / A[c, c]
+            if f != 0.0:
+                for j in range(c, n):
+                    A[r, j] -= f * A[c, j]
+                for j in range(k):
+                    B[r, j] -= f * B[c, j]
+    for c in range(n - 1, -1, -1):
+        for j in range(k):
+            s = B[c, j]
+            for r in range(c + 1, n):
+                s -= A[c, r] * B[r, j]
+            B[c, j] = s / A[c, c]
+    for c in range(n):
+        for j in range(k):
+            if not np.isfinite(B[c, j]):
+                return False
+    return True
 
 
-def _integrate_once(p: ContactParams, fn, fr, al, fn0, dn, dr, ab, ad, info):
-    # elastic trial (exact for the power law along the increment)
-    fn_t = _phi_inv(p, _phi(p, fn) + dn)
-    ksec, _ = _secant(p, fn, fn_t)
-    fr_t = fr + (p.krR * ksec)[..., None] * dr
-    F_t, S_t = _yield(p, fn_t, fr_t, al, fn0)
-    F_t = _re(F_t)[0] / np.maximum(S_t[0], 1e-300) * p.m * np.maximum(_re(fn_t)[0], p.f_floor)
-    openc = _re(fn)[0] <= p.f_floor
-    plastic = (F_t > 1e-12 * p.m * np.maximum(_re(fn_t)[0], p.f_floor)) & ~openc
-    info.n_open = int(np.count_nonzero(openc))
-    info.n_plastic = int(np.count_nonzero(plastic))
-    idx = np.nonzero(plastic)[0]
-    if idx.size == 0:
-        return fn_t, fr_t, al, fn0
-    sub = lambda a: a[:, idx]  # noqa: E731
-    fa, fra, ala, f0a, dna, dra = map(sub, (fn, fr, al, fn0, dn, dr))
-    args = (p, fa, fra, ala, f0a, dna, dra)
-    # start the return from the trial normal force, or from the committed one
-    # where the trial opens the contact (plastic dilation may keep it closed)
-    fn_start = np.where(_re(fn_t[:, idx]) > 0.5 * _re(fa), fn_t[:, idx], fa)
-    nu = 5 if p.cap else 3
-    lam_scale = 1e-3 * p.f_ref / p.kn0 / p.m  # a typical multiplier [mm]
+@_jit
+def _trial_tangent(pp, x, d, nin, T):
+    """T[:, k] = d(trial state)/d(input k), inputs (d_n, d_r, then x), by complex step."""
+    h = COMPLEX_STEP
+    xc = x.astype(np.complex128)
+    dc = d.astype(np.complex128)
+    oc = np.empty(6, np.complex128)
+    for k in range(nin):
+        if k < 3:
+            dc[k] += 1j * h
+        else:
+            xc[k - 3] += 1j * h
+        _trial(pp, xc, dc, oc)
+        for i in range(6):
+            T[i, k] = oc[i].imag / h
+        if k < 3:
+            dc[k] = d[k]
+        else:
+            xc[k - 3] = x[k - 3]
 
-    def evalmap(a, v):
-        if p.cap:
-            return _return_map_cap(*a, v[..., 0], v[..., 1:3], v[..., 3], v[..., 4], ab, ad)
-        return _return_map(*a, v[..., 0], v[..., 1:3], a[4], ab, ad)
 
-    cols = [fn_start[..., None], ala]
-    if p.cap:
-        cols += [f0a[..., None], np.zeros_like(fn_start)[..., None]]
-    v = np.concatenate(cols, axis=-1)
-    real_args = (p,) + tuple(_re(a[:1]) for a in (fa, fra, ala, f0a, dna, dra))
-    scales = np.array([1e-3 * p.f_ref, 1e-3, 1e-3, 1e-3 * p.f_ref, lam_scale][:nu])
-    extra = 0
+@_jit
+def _max_abs(E, n):
+    r = 0.0
+    for i in range(n):
+        a = abs(E[i])
+        if not a <= r:  # NaN propagates as a large residual
+            r = a if a == a else np.inf
+    return r
+
+
+@_jit
+def _substep(pp, x, d, ab, ad, xo, T, nin):
+    """Integrate the increment d from x.  Writes the end state xo (6,) and
+    T (6, nin) = d xo / d (d, x)[:nin].  Returns a status code."""
+    nu = 5 if pp[CAP] != 0.0 else 3
+    tol = pp[TOL]
+    h = COMPLEX_STEP
+    _trial(pp, x, d, xo)
+    fn_t = xo[0]
+    open_c = x[0] <= pp[FFLOOR]
+    z1 = xo[1] - fn_t * x[3]
+    z2 = xo[2] - fn_t * x[4]
+    S = (pp[M] * fn_t) ** 2
+    F = z1 * z1 + z2 * z2 - S * _cap_g(pp, fn_t, x[5])
+    if open_c or not F / max(S, 1e-300) > 1e-12:
+        _trial_tangent(pp, x, d, nin, T)
+        return _OPEN if open_c else _ELASTIC
+    # Newton on v, from the trial normal force (or the committed one where the trial
+    # opens the contact: plastic dilation may keep it closed) and the committed alpha
+    v = np.zeros(5)
+    v[0] = fn_t if fn_t > 0.5 * x[0] else x[0]
+    v[1], v[2], v[3] = x[3], x[4], x[5]
+    E = np.zeros(5)
+    out = np.zeros(7)
+    vt = np.zeros(5)
+    Et = np.zeros(5)
+    J = np.zeros((5, 5))
+    rhs = np.zeros((5, 1))
+    vc = np.zeros(5, np.complex128)
+    xc = x.astype(np.complex128)
+    dc = d.astype(np.complex128)
+    Ec = np.zeros(5, np.complex128)
+    oc = np.zeros(7, np.complex128)
+    _residual(pp, x, d, v, ab, ad, E, out)
     prev = np.inf
-    fa_r = _re(fa[0])
-
-    def cres(E, collapsed):
-        return np.where(collapsed, 0.0, np.max(np.abs(_re(E[0])), axis=-1))
-
-    E, _, _ = evalmap(args, v)
-    for it in range(p.max_iter):
+    converged = False
+    collapsed = False
+    for _it in range(int(pp[MAXIT])):
         # a return driven to f_n -> 0 is a contact pulled open: no plastic state
-        # exists; it is handed back as the elastic trial (see below)
-        collapsed = _re(v[0, :, 0]) < 1e-6 * fa_r
-        rc = cres(E, collapsed)
-        res = float(np.max(rc))
+        # exists; it is handed back as the elastic trial (below)
+        if v[0] < 1e-6 * x[0]:
+            collapsed = True
+            break
+        res = _max_abs(E, nu)
         # converged, or stalled at the round-off floor just above the tolerance
-        stalled = res <= 1e3 * p.tol and res >= 0.5 * prev
+        if res <= tol or (res <= 1e3 * tol and res >= 0.5 * prev):
+            converged = True
+            break
         prev = res
-        if res <= p.tol or stalled:
-            # the complex-step parts converge with the same contraction: one
-            # more iteration after the real part has converged settles them
-            extra += 1
-            if extra >= 2:
-                break
-        # finite-difference Jacobian on the real part of the first row: it sets the
-        # rate of convergence only, the converged state solves E = 0 exactly
-        v0 = _re(v[0])
-        E0 = _re(E[0])
-        # all nu perturbations in one batched evaluation (leading axis k)
-        hk = 1e-7 * np.maximum(np.abs(v0), scales[None, :])  # (P, nu)
-        vk = np.repeat(v0[None], nu, axis=0)
-        ar = np.arange(nu)
-        vk[ar, :, ar] += hk.T
-        Ek, _, _ = evalmap(real_args, vk)
-        Jm = np.transpose((_re(Ek) - E0[None]) / hk.T[:, :, None], (1, 2, 0))
-        Jm[collapsed] = np.eye(nu)
-        try:
-            dv = np.linalg.solve(Jm[None].astype(E.dtype), -E[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            raise ContactFailure("singular local Jacobian in the contact return") from None
-        dv[:, collapsed] = 0.0
+        # exact Jacobian by complex step on the same residual code
+        for k in range(nu):
+            for i in range(5):
+                vc[i] = v[i]
+            vc[k] += 1j * h
+            _residual(pp, xc, dc, vc, ab, ad, Ec, oc)
+            for i in range(nu):
+                J[i, k] = Ec[i].imag / h
+        for i in range(nu):
+            rhs[i, 0] = -E[i]
+        if not _solve_small(J, rhs, nu, 1):
+            return _SINGULAR
         # damp steps that would take a normal force (or cap) below a fifth of itself
-        step = np.ones(idx.size)
-        for k in ((0, 3) if p.cap else (0,)):
-            cur, d = _re(v[0, :, k]), _re(dv[0, :, k])
-            step = np.minimum(step, np.where(cur + d <= 0.2 * cur, 0.8 * cur / np.maximum(-d, 1e-300), 1.0))
-        # backtracking per contact: keep a step only where the residual does not grow
-        for _ls in range(6):
-            vt = v + step[None, :, None] * dv
-            Et, _, _ = evalmap(args, vt)
-            worse = (cres(Et, collapsed) > np.maximum(rc, 10 * p.tol)) & ~collapsed
-            if not np.any(worse) or _ls == 5:
+        step = 1.0
+        for k in (0, 3):
+            if k >= nu:
                 break
-            step = np.where(worse, 0.5 * step, step)
-        v, E = vt, Et
-    E, fr_u, lam = evalmap(args, v)
-    fn_u, al_u = v[..., 0], v[..., 1:3]
-    f0_u = v[..., 3] if p.cap else f0a
-    # contacts pulled open, or whose return lands on a negative multiplier, keep
-    # the elastic trial (with the floor stiffness of the normal law in tension)
-    keep_trial = collapsed | (_re(lam[0]) < 0)
-    info.n_plastic -= int(np.count_nonzero(keep_trial))
-    kt = keep_trial[None, :]
-    fn_u = np.where(kt, fn_t[:, idx], fn_u)
-    fr_u = np.where(kt[..., None], fr_t[:, idx], fr_u)
-    al_u = np.where(kt[..., None], ala, al_u)
-    f0_u = np.where(kt, f0a, f0_u)
-    fn_o, fr_o, al_o, f0_o = fn_t.copy(), fr_t.copy(), al.copy(), fn0.copy()
-    fn_o[:, idx], fr_o[:, idx], al_o[:, idx], f0_o[:, idx] = fn_u, fr_u, al_u, f0_u
-    return fn_o, fr_o, al_o, f0_o
+            dk = rhs[k, 0]
+            if v[k] + dk <= 0.2 * v[k]:
+                step = min(step, 0.8 * v[k] / max(-dk, 1e-300))
+        # backtracking: keep a step only where the residual does not grow
+        for ls in range(6):
+            for i in range(5):
+                vt[i] = v[i] + step * rhs[i, 0] if i < nu else v[i]
+            _residual(pp, x, d, vt, ab, ad, Et, out)
+            if _max_abs(Et, nu) <= max(res, 10 * tol) or ls == 5:
+                break
+            step *= 0.5
+        for i in range(5):
+            v[i] = vt[i]
+            E[i] = Et[i]
+    if not converged and not collapsed:
+        if v[0] < 1e-6 * x[0]:
+            collapsed = True
+        else:
+            return _NOCONV
+    _residual(pp, x, d, v, ab, ad, E, out)
+    # contacts pulled open, or whose return lands on a negative multiplier, keep the
+    # elastic trial (with the floor stiffness of the normal law in tension)
+    if collapsed or out[6] < 0.0:
+        _trial(pp, x, d, xo)
+        _trial_tangent(pp, x, d, nin, T)
+        return _ELASTIC
+    for i in range(6):
+        xo[i] = out[i]
+    if pp[CAP] == 0.0:
+        xo[5] = x[5]
+    # algorithmic tangent by the implicit function theorem at the converged return:
+    # d out/d in = d out/d in|_v - d out/d v J_v^-1 dE/d in|_v
+    Dov = np.zeros((6, 5))
+    for k in range(nu):
+        for i in range(5):
+            vc[i] = v[i]
+        vc[k] += 1j * h
+        _residual(pp, xc, dc, vc, ab, ad, Ec, oc)
+        for i in range(nu):
+            J[i, k] = Ec[i].imag / h
+        for i in range(6):
+            Dov[i, k] = oc[i].imag / h
+    for i in range(5):
+        vc[i] = v[i]
+    B = np.zeros((5, nin))
+    Doi = np.zeros((6, nin))
+    for k in range(nin):
+        if k < 3:
+            dc[k] += 1j * h
+        else:
+            xc[k - 3] += 1j * h
+        _residual(pp, xc, dc, vc, ab, ad, Ec, oc)
+        for i in range(nu):
+            B[i, k] = -Ec[i].imag / h
+        for i in range(6):
+            Doi[i, k] = oc[i].imag / h
+        if k < 3:
+            dc[k] = d[k]
+        else:
+            xc[k - 3] = x[k - 3]
+    if not _solve_small(J, B, nu, nin):
+        return _SINGULAR
+    for i in range(6):
+        for k in range(nin):
+            s = Doi[i, k]
+            for j in range(nu):
+                s += Dov[i, j] * B[j, k]
+            T[i, k] = s
+    if pp[CAP] == 0.0:
+        for k in range(nin):
+            T[5, k] = 1.0 if k == 8 else 0.0
+    return _PLASTIC
 
 
+@_jit
+def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status):
+    """All contacts: integrate dd (N, 3) in `SUBSTEPS` equal parts, with the tangent
+    K (N, 3, 3) = d(f_n, f_r)/d(delta).  Returns the index of a failed contact or -1."""
+    n_sub = int(pp[SUBSTEPS])
+    nin = 3 if n_sub == 1 else 9
+    x = np.zeros(6)
+    xo = np.zeros(6)
+    d = np.zeros(3)
+    T = np.zeros((6, 9))
+    Tacc = np.zeros((6, 3))
+    Tn = np.zeros((6, 3))
+    for a in range(fn.shape[0]):
+        x[0], x[1], x[2], x[3], x[4], x[5] = fn[a], fr[a, 0], fr[a, 1], al[a, 0], al[a, 1], fn0[a]
+        for k in range(3):
+            d[k] = dd[a, k] / n_sub
+        st_all = _ELASTIC
+        for j in range(n_sub):
+            st = _substep(pp, x, d, ab, ad, xo, T, nin)
+            if st < 0:
+                status[a] = st
+                return a
+            if st == _PLASTIC or (st == _OPEN and st_all != _PLASTIC):
+                st_all = st
+            # chain: d x_{j+1}/d dd = T_d / n_sub + T_x d x_j / d dd
+            for i in range(6):
+                for k in range(3):
+                    s = T[i, k] / n_sub
+                    if nin == 9 and j > 0:
+                        for r in range(6):
+                            s += T[i, 3 + r] * Tacc[r, k]
+                    Tn[i, k] = s
+            for i in range(6):
+                x[i] = xo[i]
+                for k in range(3):
+                    Tacc[i, k] = Tn[i, k]
+        status[a] = st_all
+        o_fn[a], o_fr[a, 0], o_fr[a, 1], o_al[a, 0], o_al[a, 1], o_f0[a] = x[0], x[1], x[2], x[3], x[4], x[5]
+        for i in range(3):
+            for k in range(3):
+                K[a, i, k] = Tacc[i, k]
+    return -1
+
+
+# ------------------------------------------------------------------- the API
 @dataclass
 class ContactInfo:
     n_plastic: int = 0
@@ -309,32 +502,27 @@ class ContactInfo:
     substeps: int = 0
 
 
-def integrate(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad: float):
-    """Integrate the displacement increment ``dd`` (B, N, 3) in local (n, s, t)
-    components from the committed state (arrays with a leading batch axis B;
-    decisions follow the first batch row).  Returns (fn, fr, al, fn0, info)."""
-    info = ContactInfo()
-    n = max(1, int(p.substeps))
-    dn, dr = dd[..., 0] / n, dd[..., 1:3] / n
-    for _ in range(n):
-        fn, fr, al, fn0 = _integrate_once(p, fn, fr, al, fn0, dn, dr, ab, ad, info)
-        info.substeps += 1
-    return fn, fr, al, fn0, info
+_REASONS = {_SINGULAR: "singular local Jacobian in the contact return",
+            _NOCONV: "the contact return did not converge"}
 
 
-def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad: float):
-    """Integrate real arrays (N, ...) and return the new state and the algorithmic
-    tangent K (N, 3, 3) = d f_local / d delta_local by complex-step differentiation."""
+def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad: float,
+                           pp: np.ndarray | None = None):
+    """Integrate the local displacement increments dd (N, 3) from the committed state
+    (fn (N,), fr (N, 2), al (N, 2), fn0 (N,)).  Returns (fn, fr, al, fn0, K, info) with
+    K (N, 3, 3) = d f_local / d delta_local, the exact algorithmic tangent.
+    Raises ContactFailure naming the contact and the reason."""
+    pp = p.packed() if pp is None else pp
+    fn = np.ascontiguousarray(fn, dtype=float)
     N = fn.shape[0]
-    h = COMPLEX_STEP
-    B = 4
-    ddb = np.array(np.broadcast_to(dd, (B, N, 3)), dtype=complex)
-    for k in range(3):
-        ddb[k + 1, :, k] += 1j * h
-    rep = lambda a: np.array(np.broadcast_to(a, (B,) + a.shape), dtype=complex)  # noqa: E731
-    fnb, frb, alb, f0b, info = integrate(p, rep(fn), rep(fr), rep(al), rep(fn0), ddb, ab, ad)
+    o_fn, o_fr, o_al, o_f0 = np.empty(N), np.empty((N, 2)), np.empty((N, 2)), np.empty(N)
     K = np.empty((N, 3, 3))
-    for k in range(3):
-        K[:, 0, k] = fnb[k + 1].imag / h
-        K[:, 1:3, k] = frb[k + 1].imag / h
-    return fnb[0].real, frb[0].real, alb[0].real, f0b[0].real, K, info
+    status = np.zeros(N, dtype=np.int64)
+    bad = _integrate_all(pp, fn, np.ascontiguousarray(fr, dtype=float), np.ascontiguousarray(al, dtype=float),
+                         np.ascontiguousarray(fn0, dtype=float), np.ascontiguousarray(dd, dtype=float),
+                         float(ab), float(ad), o_fn, o_fr, o_al, o_f0, K, status)
+    if bad >= 0:
+        raise ContactFailure(f"{_REASONS[int(status[bad])]} (direction {bad + 1}, f_n = {fn[bad]:.4g} N)")
+    info = ContactInfo(int(np.count_nonzero(status == _PLASTIC)), int(np.count_nonzero(status == _OPEN)),
+                       max(1, int(p.substeps)))
+    return o_fn, o_fr, o_al, o_f0, K, info

@@ -14,14 +14,16 @@ tangent is singular (plastic modulus through zero at its peak) or indefinite
 
 from __future__ import annotations
 
+import os
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
 
-import os
-_DEBUG = bool(os.environ.get("GRANLAB_DEBUG"))
 from .contact import ContactFailure, ContactParams, integrate_with_tangent
+
+_DEBUG = bool(os.environ.get("GRANLAB_DEBUG"))
 
 
 @dataclass(frozen=True)
@@ -88,9 +90,15 @@ def _direction(J: np.ndarray, rhs: np.ndarray, kind: str):
     row- and column-equilibrated system ('min-norm', SVD with a relative cut 1e-10)."""
     if kind == "newton":
         try:
-            return sla.lu_solve(sla.lu_factor(J, check_finite=False), rhs, check_finite=False)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", sla.LinAlgWarning)
+                lu = sla.lu_factor(J, check_finite=False)
+            if not np.all(np.diag(lu[0]) != 0.0):
+                return None  # exactly singular: the minimum-norm direction takes over
+            x = sla.lu_solve(lu, rhs, check_finite=False)
         except (np.linalg.LinAlgError, ValueError):
             return None
+        return x if np.all(np.isfinite(x)) else None
     r = 1.0 / np.maximum(np.max(np.abs(J), axis=1), 1e-300)
     Jr = J * r[:, None]
     c = 1.0 / np.maximum(np.max(np.abs(Jr), axis=0), 1e-300)
@@ -101,29 +109,51 @@ def _direction(J: np.ndarray, rhs: np.ndarray, kind: str):
     return y * (c[:, None] if rhs.ndim == 2 else c)
 
 
+@dataclass(frozen=True)
+class Control:
+    """Mixed control solved with the increment: M_kPa d_sigma + N d_eps = b, with the
+    residual of row i scaled by ``scale[i]`` and converged at ``tol``."""
+
+    M: np.ndarray  # (6, 6), acting on d_sigma in kPa
+    N: np.ndarray  # (6, 6)
+    b: np.ndarray  # (6,)
+    scale: np.ndarray  # (6,)
+    tol: float
+
+
 def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.ndarray,
                     fn, fr, al, fn0, deps: np.ndarray, dd0: np.ndarray, ab: float, ad: float,
-                    tol: float, max_iter: int):
-    """Solve one strain increment.  Returns (dsig, dd, (fn, fr, al, fn0), D, S, info)."""
+                    tol: float, max_iter: int, control: Control | None = None, pp=None):
+    """Solve one strain increment, or with ``control`` one mixed-control increment whose
+    strain ``deps`` is then only the first guess (unknowns dd, d_sigma and d_eps, one
+    Newton on the (3N + 12) system).  Returns (dsig, dd, (fn, fr, al, fn0), D, S, info, deps)."""
     N = fn.shape[0]
     n3 = 3 * N
+    nx = n3 + 6 + (6 if control is not None else 0)
     fscale = float(np.mean(fn))
     escale = max(float(np.max(np.abs(deps))), 1e-14)
+    if control is not None:
+        M_MPa = control.M * 1e3  # d_sigma is in MPa here
+        rw = tol / (control.tol * control.scale)  # control rows in units of the equilibrium merit
     rows = np.arange(n3).reshape(N, 3)
     bi = np.repeat(rows, 3, axis=1).ravel()
     bj = np.tile(rows, (1, 3)).ravel()
     Lc = c * cp.L  # (N, 3, 6)
 
     def evaluate(dd):
-        out = integrate_with_tangent(cparams, fn, fr, al, fn0, dd, ab, ad)
+        out = integrate_with_tangent(cparams, fn, fr, al, fn0, dd, ab, ad, pp)
         return out
 
-    def residual(dd, dsig, contact):
+    def residual(dd, dsig, deps, contact):
         f = np.concatenate([contact[0][:, None], contact[1]], axis=1)
         Rc = f - np.einsum("aij,j->ai", Lc, sigma + dsig)
         Rk = np.einsum("aij,aj->i", cp.G, dd) - deps
         merit = max(float(np.max(np.abs(Rc))) / fscale, float(np.max(np.abs(Rk))) / escale)
-        return Rc, Rk, merit
+        if control is None:
+            return np.concatenate([Rc.ravel(), Rk]), merit
+        Rr = M_MPa @ dsig + control.N @ deps - control.b
+        merit = max(merit, float(np.max(np.abs(Rr) * rw)))
+        return np.concatenate([Rc.ravel(), Rk, Rr]), merit
 
     total_sub = 0
     # predictors (the caller's first): the best starting residual wins
@@ -140,24 +170,28 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
             continue
         f0 = np.concatenate([ct[0][:, None], ct[1]], axis=1)
         ds = average_stress(cp, 1.0 / (c * cp.l), f0) - sigma
-        m = residual(cand, ds, ct)[2]
+        m = residual(cand, ds, deps, ct)[1]
         if best is None or m < best[0]:
             best = (m, cand, ds, ct)
     if best is None:
         raise IncrementFailure(f"contact law failed at the predictor: {reason}",
                                SolveInfo(False, 0, np.inf, 0, 0, reason))
     _, dd, dsig, contact = best
-    Rc, Rk, merit = residual(dd, dsig, contact)
+    R, merit = residual(dd, dsig, deps, contact)
     total_sub += contact[5].substeps
     it = 0
     hist: list[float] = []
-    J = np.zeros((n3 + 6, n3 + 6))
+    J = np.zeros((nx, nx))
+    J[:n3, n3:n3 + 6] = -Lc.reshape(n3, 6)
+    J[n3:n3 + 6, :n3] = np.transpose(cp.G, (1, 0, 2)).reshape(6, n3)
+    if control is not None:
+        J[n3:n3 + 6, n3 + 6:] = -np.eye(6)
+        J[n3 + 6:, n3:n3 + 6] = M_MPa
+        J[n3 + 6:, n3 + 6:] = control.N
     while True:
         K = contact[4]
         J[:n3, :n3] = 0.0
         J[bi, bj] = K.reshape(N, 9).ravel()
-        J[:n3, n3:] = -Lc.reshape(n3, 6)
-        J[n3:, :n3] = np.transpose(cp.G, (1, 0, 2)).reshape(6, n3)
         if merit <= tol:
             break
         hist.append(merit)
@@ -168,7 +202,7 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
             info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
                              f"no convergence in {it} iterations (residual {merit:.2e})")
             raise IncrementFailure(info.reason, info)
-        rhs = -np.concatenate([Rc.ravel(), Rk])
+        rhs = -R
         it += 1
         trial = None
         for kind in ("newton", "min-norm"):
@@ -178,7 +212,8 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
             step = 1.0
             for _ls in range(6 if kind == "newton" else 8):
                 dd_t = dd + step * dx[:n3].reshape(N, 3)
-                ds_t = dsig + step * dx[n3:]
+                ds_t = dsig + step * dx[n3:n3 + 6]
+                de_t = deps if control is None else deps + step * dx[n3 + 6:]
                 try:
                     ct = evaluate(dd_t)
                 except ContactFailure as exc:
@@ -187,9 +222,9 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
                     step *= 0.5
                     continue
                 total_sub += ct[5].substeps
-                Rc_t, Rk_t, m_t = residual(dd_t, ds_t, ct)
+                R_t, m_t = residual(dd_t, ds_t, de_t, ct)
                 if trial is None or m_t < trial[0]:
-                    trial = (m_t, dd_t, ds_t, ct, Rc_t, Rk_t, step, kind)
+                    trial = (m_t, dd_t, ds_t, de_t, ct, R_t, step, kind)
                 if m_t < (1.0 - 1e-4 * step) * merit or m_t <= tol:
                     break
                 step *= 0.5
@@ -204,18 +239,23 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
                              "contact law failed along the Newton direction" if trial is None else
                              f"no descent along the Newton or minimum-norm direction (residual {merit:.2e})")
             raise IncrementFailure(info.reason, info)
-        m_t, dd_t, ds_t, ct, Rc_t, Rk_t, step, kind = trial
-        dd, dsig, contact, Rc, Rk, merit = dd_t, ds_t, ct, Rc_t, Rk_t, m_t
+        m_t, dd_t, ds_t, de_t, ct, R_t, step, kind = trial
+        dd, dsig, deps, contact, R, merit = dd_t, ds_t, de_t, ct, R_t, m_t
         if _DEBUG:
             print("  newton", it, "merit", merit, "step", step, kind, "npl", ct[5].n_plastic)
     if not np.isfinite(merit):
         info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "non-finite residual")
         raise IncrementFailure(info.reason, info)
+    # the strain-driven tangent D = d sigma / d eps and S = d dd / d eps from the bordered
+    # (3N + 6) block of the converged matrix
+    J = J[:n3 + 6, :n3 + 6]
     rhs = np.zeros((n3 + 6, 6))
     rhs[n3:] = np.eye(6)
     Y = None
     try:
-        lu = sla.lu_factor(J, check_finite=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", sla.LinAlgWarning)
+            lu = sla.lu_factor(J, check_finite=False)
         # LAPACK's 1-norm condition estimate from the factors (cheap, unlike an SVD)
         rcond, _ = sla.lapack.dgecon(lu[0], np.linalg.norm(J, 1), norm="1")
         if rcond > 1e-13:
@@ -230,4 +270,4 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
     D = Y[n3:]
     S = Y[:n3]
     info = SolveInfo(True, it, merit, total_sub, contact[5].n_plastic)
-    return dsig, dd, contact[:4], D, S, info
+    return dsig, dd, contact[:4], D, S, info, deps

@@ -21,7 +21,7 @@ import numpy as np
 from . import directions as dirs
 from . import fabric as fab
 from .contact import ContactParams
-from .homogenize import Coupling, IncrementFailure, SolveInfo, build_coupling, solve_increment
+from .homogenize import Control, Coupling, IncrementFailure, SolveInfo, build_coupling, solve_increment
 from .state import State
 from .voigt import to_tensor, to_voigt
 
@@ -109,6 +109,15 @@ class Material:
             rho_c=params.rho_c, tol=numerics.contact_tol, substeps=numerics.contact_substeps)
         return cls(params, numerics, float(omega), rule, wp, A, cp, cparams)
 
+    @property
+    def packed(self) -> np.ndarray:
+        """The contact parameters packed for the compiled kernel (built once)."""
+        pp = self.__dict__.get("_packed")
+        if pp is None:
+            pp = self.contact.packed()
+            object.__setattr__(self, "_packed", pp)
+        return pp
+
     def with_numerics(self, **kw) -> "Material":
         return Material.from_params(omega=self.omega, numerics=replace(self.numerics, **kw),
                                     **self.params.__dict__)
@@ -162,7 +171,15 @@ class Material:
         """Integrate the strain increment d_eps (Voigt, tensor shear, compression
         positive).  Returns (sigma_kPa, new_state, D_kPa (6x6), info) or raises
         IncrementFailure."""
-        deps = np.asarray(d_eps, dtype=float)
+        return self._advance(state, np.asarray(d_eps, dtype=float), None)[1:]
+
+    def update_mixed(self, state: State, control: Control, d_eps_guess):
+        """Integrate one mixed-control increment, control.M d_sigma_kPa + control.N d_eps
+        = control.b, solved together with the contact equilibrium (d_eps_guess starts it).
+        Returns (d_eps, sigma_kPa, new_state, D_kPa, info) or raises IncrementFailure."""
+        return self._advance(state, np.asarray(d_eps_guess, dtype=float), control)
+
+    def _advance(self, state: State, deps: np.ndarray, control: Control | None):
         e = state.e
         p_kPa = float(np.sum(state.sigma[:3])) / 3.0 / KPA
         NV = self.contacts_per_volume(e)
@@ -178,9 +195,10 @@ class Material:
                              self.params.d50 * np.einsum("ij,aj->ai", to_tensor(deps), self.rule.n))
         dd0 = [dd_lin, dd_scaled, dd_voigt]
         fn0 = state.fn0
-        dsig, dd, (fn, fr, al, f0), D, S, info = solve_increment(
+        dsig, dd, (fn, fr, al, f0), D, S, info, deps = solve_increment(
             self.coupling, self.contact, c, state.sigma, state.fn, state.fr, state.al, fn0,
-            deps, dd0, ab, ad, self.numerics.equilibrium_tol, self.numerics.max_iterations)
+            deps, dd0, ab, ad, self.numerics.equilibrium_tol, self.numerics.max_iterations, control,
+            pp=self.packed)
         e_new = e - (1.0 + e) * float(np.sum(deps[:3]))
         try:
             self._check_e(e_new)
@@ -188,7 +206,7 @@ class Material:
             raise IncrementFailure(str(exc), info) from None
         sig = state.sigma + dsig
         new = State(sig, e_new, fn, fr, al, f0 if self.params.cap else fn0, dd, deps, S)
-        return sig / KPA, new, D / KPA, info
+        return deps, sig / KPA, new, D / KPA, info
 
 
-__all__ = ["Material", "MaterialParams", "Numerics", "MaterialError", "IncrementFailure", "SolveInfo"]
+__all__ = ["Material", "MaterialParams", "Numerics", "MaterialError", "IncrementFailure", "SolveInfo", "Control"]
