@@ -89,6 +89,10 @@ def run(
             per_test[t.name] = {"experiment": str(path.resolve()), "experiment_mapping": ex.model_dump(),
                                 "nrmse": compare(res.data, exp, cyclic=cyclic)}
     write_summary(cfg, results, out, per_test=per_test)
+    if any(t.diagnostics for t in tests):  # fabric figures of tests with diagnostics on
+        from .plot import save
+        from .plot_fabric import run_figures
+        save(run_figures(cfg, results), out / "figures")
     _print_table([summarize(r) | per_test.get(r.name, {}) for r in results])
     typer.echo(f"results in {out}/")
     if not all(r.completed for r in results):
@@ -210,6 +214,11 @@ def convert(config: Path = typer.Argument(..., help="YAML config to expand.")):
 from .calibrate.cli import calibrate_cmd  # noqa: E402
 
 app.command(name="calibrate")(calibrate_cmd)
+
+
+from .cli_fabric import fabric as _fabric  # noqa: E402
+
+app.command(name="fabric")(_fabric)
 
 
 if __name__ == "__main__":  # pragma: no cover
