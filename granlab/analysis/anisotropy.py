@@ -46,7 +46,7 @@ Definitions (each written once here):
 - sliding fraction: weight fraction of the contacts that slide (DEM: |f_t| >= mu f_n; the model:
   directions on their yield surface, i.e. in plastic loading in the last increment);
   strong network: contacts whose f_n exceeds the (weighted) mean normal force (seed 002,
-  after Radjai et al.), strong fraction = their weight fraction.
+  after Radjai et al.; ties within 1e-9 count as weak), strong fraction = their weight fraction.
 
 Stresses are in kPa where this module takes or gives stresses; forces in N, lengths in mm.
 """
@@ -189,8 +189,10 @@ def a_c_critical_seed(p_kPa):
 
 
 def strong_mask(fn: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """Contacts of the strong network: f_n above the weighted mean normal force."""
-    return fn > float(np.sum(normalised_weights(w) * fn))
+    """Contacts of the strong network: f_n above the weighted mean normal force (by more than
+    1e-9 of it, so that ties, such as the model's directions at the magic angle under triaxial
+    stress where f_n equals the mean, count as weak instead of flickering with round-off)."""
+    return fn > float(np.sum(normalised_weights(w) * fn)) * (1.0 + 1e-9)
 
 
 def weight_fraction(w: np.ndarray, mask: np.ndarray) -> float:
