@@ -14,12 +14,18 @@ eps_a = 20 %, 21 directions, d_eps = 2e-3), so one evaluation is eight simulatio
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
+# single-threaded BLAS in this process too (the in-process evaluations of --workers 1), as
+# granlab/__init__.py sets it when it is imported before numpy
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
