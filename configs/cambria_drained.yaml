@@ -5,8 +5,7 @@
 title: "Cambria sand, drained triaxial compression at omega = 0 and 90 deg (paper Fig. 3 programme)"
 sand: cambria
 numerics:
-  rule: bazant_oh_37
-  d_eps: 0.001
+  rule: bazant_oh_37      # the paper's 37 contact directions; increments: adaptive (the defaults)
 tests:
   - {name: cambria_p50_w0,   omega_deg: 0,  initial: {p_kPa: 50,  e0: 0.535}, steps: [{kind: triaxial, until: {eps_a: 0.20}}]}
   - {name: cambria_p50_w90,  omega_deg: 90, initial: {p_kPa: 50,  e0: 0.535}, steps: [{kind: triaxial, until: {eps_a: 0.20}}]}

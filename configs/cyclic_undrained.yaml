@@ -4,7 +4,7 @@
 # or after 50 cycles.
 title: "Hostun sand, undrained cyclic triaxial to liquefaction"
 sand: hostun
-numerics: {rule: bazant_oh_37, d_eps: 0.0001, liquefaction_p_kPa: 1.0}
+numerics: {rule: bazant_oh_37, liquefaction_p_kPa: 1.0}   # increments: adaptive (the defaults)
 tests:
   - name: hostun_cyclic_e0.85_q25
     initial: {p_kPa: 100, e0: 0.85}

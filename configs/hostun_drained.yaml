@@ -6,8 +6,7 @@
 title: "Hostun sand, drained triaxial compression (paper Fig. 2 programme)"
 sand: hostun
 numerics:
-  rule: bazant_oh_37
-  d_eps: 0.001
+  rule: bazant_oh_37      # the paper's 37 contact directions; increments: adaptive (the defaults)
 tests:
   - name: hostun_p100_e0.550
     initial: {p_kPa: 100, e0: 0.550}

@@ -5,8 +5,7 @@
 title: Karlsruhe fine sand, drained triaxial (TMD subset) against the measurements
 sand: karlsruhe_fine_sand
 numerics:
-  rule: bazant_oh_37
-  d_eps: 0.001
+  rule: bazant_oh_37      # the paper's 37 contact directions; increments: adaptive (the defaults)
 tests:
 - name: TMD2
   omega_deg: 0.0

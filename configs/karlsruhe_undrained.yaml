@@ -3,8 +3,7 @@
 title: Karlsruhe fine sand, undrained triaxial (TMU subset) against the measurements
 sand: karlsruhe_fine_sand
 numerics:
-  rule: bazant_oh_37
-  d_eps: 0.0005
+  rule: bazant_oh_37      # the paper's 37 contact directions; increments: adaptive (the defaults)
 tests:
 - name: TMU1
   omega_deg: 0.0

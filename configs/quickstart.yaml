@@ -4,7 +4,8 @@ title: "Quickstart: dense Hostun sand, drained triaxial compression at p0 = 100 
 sand: hostun              # configs/sands/hostun.yaml
 numerics:
   rule: bazant_oh_37      # the paper's 37 contact directions
-  d_eps: 0.001            # axial strain increment [-]
+  # increments: adaptive, local error <= 1e-2 of p, at most 1 % strain (the defaults;
+  # see README, "Accuracy and run time")
 tests:
   - name: hostun_dense_p100
     omega_deg: 0          # load along the deposition direction [deg]

@@ -2,7 +2,7 @@
 # dense Hostun sand.  b = 0 is triaxial compression, b = 1 triaxial extension at constant p.
 title: "Hostun sand, true triaxial at constant p = 200 kPa and b = 0 ... 1"
 sand: hostun
-numerics: {rule: bazant_oh_37, d_eps: 0.001}
+numerics: {rule: bazant_oh_37}   # increments: adaptive (the defaults)
 tests:
   - {name: b0.00, initial: {p_kPa: 200, e0: 0.60}, steps: [{kind: true_triaxial, b: 0.00, until: {eps_a: 0.10}}]}
   - {name: b0.25, initial: {p_kPa: 200, e0: 0.60}, steps: [{kind: true_triaxial, b: 0.25, until: {eps_a: 0.10}}]}

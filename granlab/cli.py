@@ -155,7 +155,9 @@ def convergence(
     config: Path = typer.Argument(..., help="YAML config whose tests are studied."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<config>_convergence)."),
     target: float = typer.Option(0.01, help="Error target (max relative error of q and of e) for the recommendation."),
-    d_eps: Optional[list[float]] = typer.Option(None, "--d-eps", help="Increments to sweep (repeatable)."),
+    d_eps: Optional[list[float]] = typer.Option(None, "--d-eps", help="Fixed increments to sweep (repeatable)."),
+    error_tol: Optional[list[float]] = typer.Option(None, "--error-tol",
+                                                    help="Adaptive-increment error tolerances to sweep (repeatable)."),
     rule: Optional[list[str]] = typer.Option(None, "--rule", help="Direction rules to sweep (repeatable)."),
     reference_rule: str = typer.Option("lebedev_23", help="Direction rule of the reference solution."),
     reference_d_eps: float = typer.Option(6.25e-5, help="Increment of the reference solution."),
@@ -177,6 +179,7 @@ def convergence(
         except ValueError as exc:
             _fail(f"--rule: {exc}")
     sw = Sweep(d_eps=tuple(d_eps) if d_eps else Sweep.d_eps, rules=tuple(rule) if rule else Sweep.rules,
+               error_tols=tuple(error_tol) if error_tol else Sweep.error_tols,
                reference_rule=reference_rule, reference_d_eps=reference_d_eps, repeats=repeats)
     out = out or Path("outputs") / f"{config.stem}_convergence"
     out.mkdir(parents=True, exist_ok=True)
@@ -189,11 +192,21 @@ def convergence(
         fig.savefig(out / f"work_precision_{t}.png", dpi=130)
     typer.echo(f"fastest setting with max errors of q and e <= {target:g}:")
     for _, r in best.iterrows():
-        typer.echo(f"  {r['test']}: rule {r['rule']}, d_eps {r['d_eps']:g}, equilibrium_tol {r['equilibrium_tol']:g}: "
+        step = (f"d_eps {r['d_eps']:g}" if r["step_control"] == "fixed"
+                else f"adaptive, error_tol {r['error_tol']:g}")
+        typer.echo(f"  {r['test']}: rule {r['rule']}, {step}, equilibrium_tol {r['equilibrium_tol']:g}: "
                    f"{r['time_s']:.2f} s (q {r['err_q_max']:.2e}, e {r['err_e_max']:.2e})")
     missing = set(df["test"]) - set(best["test"])
     for t in sorted(missing):
         typer.echo(f"  {t}: no setting of the sweep reaches the target")
+    typer.echo(f"per direction rule, fastest setting with time-integration errors (against the rule's own "
+               f"fine reference) <= {target:g}:")
+    for _, r in fastest_under(df, target, "int_", ("test", "rule")).iterrows():
+        step = (f"d_eps {r['d_eps']:g}" if r["step_control"] == "fixed"
+                else f"adaptive, error_tol {r['error_tol']:g}")
+        typer.echo(f"  {r['test']}: rule {r['rule']}, {step}: {r['time_s']:.2f} s "
+                   f"(q {r['int_err_q_max']:.2e}, e {r['int_err_e_max']:.2e}; against {reference_rule}: "
+                   f"q {r['err_q_max']:.2e}, e {r['err_e_max']:.2e})")
     typer.echo(f"results in {out}/")
 
 

@@ -87,13 +87,15 @@ class Sand(_Strict):
 # -------------------------------------------------------------------- numerics
 class NumericsConfig(_Strict):
     rule: str = Field("bazant_oh_37", description="contact-direction rule: bazant_oh_21|33|37 or lebedev_<order>")
-    d_eps: float = Field(5e-4, gt=0, le=0.05, description="strain increment of strain-driven steps [-], range (0, 0.05]")
-    d_p_kPa: float = Field(10.0, gt=0, description="mean-stress increment of isotropic steps [kPa]")
     step_control: Literal["fixed", "adaptive"] = Field(
-        "fixed", description="fixed: increments of d_eps (d_p_kPa); adaptive: the driver picks each increment "
-        "from a local error estimate so that it stays below error_tol, with d_eps (d_p_kPa) the largest")
-    error_tol: float = Field(1e-3, gt=0, le=0.1, description="adaptive increments: local error per increment, "
-                             "relative to p [-], range (0, 0.1]")
+        "adaptive", description="adaptive: the driver picks each increment from a local error estimate so that "
+        "it stays below error_tol, up to d_eps (d_p_kPa); fixed: increments of d_eps (d_p_kPa)")
+    error_tol: float = Field(1e-2, gt=0, le=0.1, description="adaptive increments: local error estimate per "
+                             "increment, relative to p [-], range (0, 0.1]")
+    d_eps: float = Field(1e-2, gt=0, le=0.05, description="strain increment of strain-driven steps (adaptive: "
+                         "the largest) [-], range (0, 0.05]")
+    d_p_kPa: float = Field(10.0, gt=0, description="mean-stress increment of isotropic steps (adaptive: the "
+                           "largest) [kPa]")
     equilibrium_tol: float = Field(1e-9, gt=0, le=1e-3, description="material Newton: max |R| / mean f_n, range (0, 1e-3]")
     control_tol: float = Field(1e-6, gt=0, le=1e-3, description="mixed control: residual relative to p, range (0, 1e-3]")
     contact_tol: float = Field(1e-11, gt=0, le=1e-6, description="contact return: scaled residual, range (0, 1e-6]")

@@ -336,10 +336,11 @@ def test_convert_prints_canonical_yaml(tmp_path, runner):
     data = yaml.safe_load(res.stdout)
     assert isinstance(data, dict)
     num = data["numerics"]
-    for key in ("rule", "d_eps", "d_p_kPa", "equilibrium_tol", "control_tol", "contact_tol",
-                "contact_substeps", "max_cutbacks", "max_increments", "liquefaction_p_kPa"):
+    for key in ("rule", "step_control", "error_tol", "d_eps", "d_p_kPa", "equilibrium_tol", "control_tol",
+                "contact_tol", "contact_substeps", "max_cutbacks", "max_increments", "liquefaction_p_kPa"):
         assert key in num
-    assert num["equilibrium_tol"] == 1e-9 and num["d_eps"] == 0.001
+    # the quickstart leaves the increments to the defaults: adaptive, at most 1 % strain
+    assert num["equilibrium_tol"] == 1e-9 and num["d_eps"] == 0.01 and num["step_control"] == "adaptive"
     assert isinstance(data["sand"], dict)
     assert data["sand"]["name"] == "Hostun sand"
     assert data["sand"]["parameters"]["lambda"] == 0.43  # alias kept

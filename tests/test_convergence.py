@@ -19,13 +19,15 @@ def test_convergence_command(tmp_path):
          "steps": [{"kind": "triaxial", "until": {"eps_a": 0.02}}]}]}))
     out = tmp_path / "conv"
     r = CliRunner().invoke(app, ["convergence", str(cfg), "--out", str(out), "--d-eps", "2e-3", "--d-eps", "1e-3",
-                                 "--d-eps", "5e-4", "--rule", "bazant_oh_37", "--reference-rule", "bazant_oh_37",
+                                 "--d-eps", "5e-4", "--error-tol", "1e-2", "--error-tol", "1e-3",
+                                 "--rule", "bazant_oh_37", "--reference-rule", "bazant_oh_37",
                                  "--reference-d-eps", "1.25e-4", "--target", "0.02"])
     assert r.exit_code == 0, r.output
     df = pd.read_csv(out / "convergence.csv")
     assert set(df.columns) >= {"test", "rule", "d_eps", "equilibrium_tol", "time_s", "err_q_rms", "err_q_max",
                                "err_e_rms", "err_e_max", "status"}
-    tri = df[(df["rule"] == "bazant_oh_37") & (df["equilibrium_tol"] == 1e-9)].sort_values("d_eps")
+    fixed = (df["step_control"] == "fixed") & (df["equilibrium_tol"] == 1e-9)
+    tri = df[fixed & (df["rule"] == "bazant_oh_37")].sort_values("d_eps")
     # same rule as the reference: only the time-integration error is left, and it
     # shrinks with the increment (first order: about halves)
     rms = tri["err_q_rms"].to_numpy()
@@ -33,8 +35,18 @@ def test_convergence_command(tmp_path):
     assert 1.3 < rms[1] / rms[0] < 3.5
     # the tolerance sweep at the default increment: 1e-6 vs 1e-9 differ by far less than
     # the discretisation error
-    tol = df[(df["d_eps"] == 5e-4) & (df["rule"] == "bazant_oh_37")]
+    base = C.NumericsConfig()
+    same = (df["rule"] == base.rule) & (df["step_control"] == base.step_control) & (df["d_eps"] == base.d_eps)
+    if base.step_control == "adaptive":
+        same &= df["error_tol"] == base.error_tol
+    tol = df[same]
     assert len(tol) == 2 and np.ptp(tol["err_q_max"]) < 0.1 * tol["err_q_max"].max()
+    # adaptive increments: a tighter error tolerance gives a smaller error with more increments
+    ad = df[(df["step_control"] == "adaptive") & (df["equilibrium_tol"] == 1e-9)].sort_values("error_tol")
+    assert ad["err_q_rms"].iloc[0] < ad["err_q_rms"].iloc[1]
+    assert ad["increments"].iloc[0] > ad["increments"].iloc[1]
+    # the reference rule is the swept rule: both error measures coincide
+    assert np.allclose(df["int_err_q_max"], df["err_q_max"])
     assert (out / "work_precision_small.png").stat().st_size > 5000
     ref = json.loads((out / "reference.json").read_text())["small"]
     # the reference checked against itself at twice its increment: smaller than any setting

@@ -50,20 +50,28 @@ def test_completes_with_invariants(case):
 
 @pytest.mark.slow
 def test_user_asks_one_percent_increments():
-    """d_eps = 1 % (cut back where the material needs it): the end state agrees with a run
-    at 1e-3 within the first-order error of the larger increment.  The scheme is first order
-    with 0.33 % error in q at d_eps = 1e-3 (test_step_size_convergence), so about ten times
-    that at 1e-2: 5 % of q allowed (measured 3.7 %).  e is off by more than that estimate
-    (measured 0.0078 against ~0.0025 expected): the first 1 % increment jumps over the peak
-    at 0.2 % and lands on another solution of the softening increment (see the note on
-    2e-3 increments in test_step_size_convergence); 0.01 allowed, and the gap is an open
-    point of adaptive increments."""
-    big = run(numerics={"d_eps": 0.01})
-    small = run(numerics={"d_eps": 0.001})
-    assert big.status == small.status == "completed"
-    qb, qs = big.data["q_kPa"].iloc[-1], small.data["q_kPa"].iloc[-1]
-    assert abs(qb - qs) < 0.05 * qs
-    assert abs(big.data["e"].iloc[-1] - small.data["e"].iloc[-1]) < 0.01
+    """d_eps = 1 % as the largest increment of adaptive control: the driver shrinks the
+    increments where the local error asks for it, and the curve agrees with a fine fixed-step
+    run (d_eps = 2.5e-4, whose own first-order error is 0.1 % of q, test_step_size_convergence)
+    within 1 % of the peak q and 0.002 in e (measured: 0.1 % and 2e-4)."""
+    big = run(numerics={"d_eps": 0.01, "step_control": "adaptive", "error_tol": 1e-2})
+    fine = run(numerics={"d_eps": 2.5e-4, "step_control": "fixed"})
+    assert big.status == fine.status == "completed"
+    b, f = big.data, fine.data
+    assert len(b) < len(f) / 2  # it did not just take the small increments everywhere
+    qpk = f["q_kPa"].max()
+    assert np.max(np.abs(np.interp(b["eps_a"], f["eps_a"], f["q_kPa"]) - b["q_kPa"])) < 0.01 * qpk
+    assert np.max(np.abs(np.interp(b["eps_a"], f["eps_a"], f["e"]) - b["e"])) < 0.002
+
+
+@pytest.mark.slow
+def test_fixed_one_percent_increments_stay_finite_and_drained():
+    """Fixed 1 % increments (step_control: fixed) jump over the peak at 0.2 % strain: the
+    first increment lands on another solution of the softening increment, so no accuracy is
+    claimed; the run completes, finite, with the drained invariants exact."""
+    res = run(numerics={"d_eps": 0.01, "step_control": "fixed"})
+    assert res.status == "completed", res.reason
+    drained_invariants(res.data, 100)
 
 
 @pytest.mark.slow
@@ -81,14 +89,44 @@ def test_failures_are_typed_and_located(case):
         drained_invariants(res.data, (kw.get("initial") or {"p_kPa": 100})["p_kPa"])
 
 
+def _p_cs(e, sand=HOSTUN):
+    """Mean stress of the critical state line e_c(p) = e_ref exp(-lambda (p/p_ref)^xi) at e [kPa]."""
+    sp = sand["parameters"]
+    return 100.0 * (np.log(sp["e_ref"] / e) / sp["lambda"]) ** (1.0 / sp["xi"])
+
+
+UNDRAINED = [{"kind": "triaxial", "drainage": "undrained", "until": {"eps_a": 0.2, "liquefaction": True}}]
+
+
 @pytest.mark.slow
 def test_loose_undrained_static_liquefaction():
-    """Hostun e0 = 0.95 (far looser than e_c(200 kPa) = 0.72) sheared undrained: p falls
-    below the 1 kPa threshold and the test ends 'liquefied', isochoric to the end."""
-    res = run(initial={"p_kPa": 200, "e0": 0.95}, numerics={"d_eps": 5e-4},
-              steps=[{"kind": "triaxial", "drainage": "undrained", "until": {"eps_a": 0.2, "liquefaction": True}}])
+    """Hostun e0 = 1.00, far looser than e_c(200 kPa) = 0.72, sheared undrained: its critical
+    state line gives p_cs(1.00) = 0.2 kPa, so p must fall below the 1 kPa threshold and the
+    test ends 'liquefied', isochoric to the end."""
+    assert _p_cs(1.0) < 1.0
+    res = run(initial={"p_kPa": 200, "e0": 1.0}, steps=UNDRAINED, numerics={})
     assert res.status == "liquefied", res.reason
     d = res.data
     assert d["p_kPa"].iloc[-1] < 1.0
     assert np.max(np.abs(d["eps_v"])) < 1e-12
     assert d["u_kPa"].iloc[-1] > 0.99 * 200
+
+
+@pytest.mark.slow
+def test_loose_undrained_ends_on_the_critical_state_line():
+    """e0 = 0.95 sheared undrained from 200 kPa: the critical state line puts its end at
+    p_cs(0.95) = 1.71 kPa, above the liquefaction threshold.  The run softens to a steady
+    state there (u/p0 > 0.99) and stays: over the last 5 % of strain p varies by 1.3 %
+    (measured; the solver's jitter at the singular critical state), 3 % allowed.  The
+    model's own steady state is measured at 1.57 kPa, q/p = 1.29: its contact-scale critical
+    state (e_c of the mean contact force) is not exactly the macro line, so 15 % is allowed.
+    (Fixed increments of 5e-4 overshoot this steady state and oscillate across the 1 kPa
+    threshold; adaptive increments follow it.)"""
+    res = run(initial={"p_kPa": 200, "e0": 0.95}, steps=UNDRAINED, numerics={})
+    assert res.status == "completed", res.reason
+    d = res.data
+    late = d[d["eps_a"] >= 0.15]
+    assert np.ptp(late["p_kPa"]) < 0.03 * late["p_kPa"].mean()
+    assert d["p_kPa"].iloc[-1] == pytest.approx(_p_cs(0.95), rel=0.15)
+    assert d["u_kPa"].iloc[-1] > 0.99 * 200
+    assert np.max(np.abs(d["eps_v"])) < 1e-12

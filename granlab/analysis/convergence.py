@@ -3,12 +3,17 @@
 For each test: a reference solution (a fine increment, a high-order Lebedev rule, a tight
 equilibrium tolerance), checked by a second reference at twice the increment (the
 difference of the two is reported: a first-order scheme's reference error is about that
-difference), then a sweep over increment size x direction rule, and over the equilibrium
-tolerance at the default rule.  Errors of a setting, at its own output increments against
+difference), then a sweep over direction rule x (fixed increment sizes, and adaptive
+increments at several error tolerances), and over the equilibrium tolerance at the
+config's own numerics.  Errors of a setting, at its own output increments against
 the reference interpolated in axial strain:
 
     q:  RMS and max of |q - q_ref| / max|q_ref|
     e:  RMS and max of |e - e_ref| / (max e_ref - min e_ref)   (e itself hardly varies)
+
+Each setting is also compared with a reference of its own direction rule (same fine
+increment and tolerances): columns ``int_err_*`` are then the time-integration and solver
+error alone, without the error of the direction rule.
 
 Run time: median of ``repeats`` runs.  Failed settings are kept (status, no error).
 """
@@ -28,7 +33,9 @@ from ..driver import run_test
 
 @dataclass(frozen=True)
 class Sweep:
-    d_eps: tuple[float, ...] = (2e-3, 1e-3, 5e-4, 2.5e-4)
+    d_eps: tuple[float, ...] = (2e-3, 1e-3, 5e-4, 2.5e-4)  # fixed increments
+    error_tols: tuple[float, ...] = (3e-2, 1e-2, 3e-3, 1e-3)  # adaptive increments
+    adaptive_d_eps: float = 1e-2  # the largest adaptive increment
     rules: tuple[str, ...] = ("bazant_oh_21", "bazant_oh_33", "bazant_oh_37", "lebedev_17")
     tolerances: tuple[float, ...] = (1e-6, 1e-9)
     reference_rule: str = "lebedev_23"
@@ -75,34 +82,58 @@ def study(cfg: C.Config, sweep: Sweep, log=print) -> tuple[pd.DataFrame, dict]:
     rows, refs = [], {}
     for test in cfg.tests:
         log(f"{test.name}: reference ({sweep.reference_rule}, d_eps {sweep.reference_d_eps:g})")
-        ref, t_ref = _run(cfg, test, 1, rule=sweep.reference_rule, d_eps=sweep.reference_d_eps,
-                          equilibrium_tol=1e-11, control_tol=1e-9)
+        tight = dict(rule=sweep.reference_rule, step_control="fixed", equilibrium_tol=1e-11, control_tol=1e-9)
+        ref, t_ref = _run(cfg, test, 1, d_eps=sweep.reference_d_eps, **tight)
         if not ref.completed:
             raise RuntimeError(f"{test.name}: the reference did not complete: {ref.reason}")
-        ref2, _ = _run(cfg, test, 1, rule=sweep.reference_rule, d_eps=2 * sweep.reference_d_eps,
-                       equilibrium_tol=1e-11, control_tol=1e-9)
+        ref2, _ = _run(cfg, test, 1, d_eps=2 * sweep.reference_d_eps, **tight)
         check = errors(ref2, ref) if ref2.completed else {}
         refs[test.name] = dict(rule=sweep.reference_rule, d_eps=sweep.reference_d_eps, time_s=t_ref,
                                self_check_2x_d_eps=check)
-        settings = [(r, d, cfg.numerics.equilibrium_tol) for r in sweep.rules for d in sweep.d_eps]
-        settings += [(cfg.numerics.rule, cfg.numerics.d_eps, tol) for tol in sweep.tolerances
-                     if tol != cfg.numerics.equilibrium_tol]
-        for rule, d, tol in settings:
-            res, t = _run(cfg, test, sweep.repeats, rule=rule, d_eps=d, equilibrium_tol=tol)
-            row = dict(test=test.name, rule=rule, d_eps=d, equilibrium_tol=tol, time_s=t,
-                       increments=res.meta.get("increments", 0), status=res.status)
+        # per rule, a reference of the same rule: the error of a setting against it is the
+        # time-integration (and solver) error alone, without the direction-rule error
+        same = {}
+        for r in dict.fromkeys(sweep.rules + (cfg.numerics.rule,)):
+            rr, _ = _run(cfg, test, 1, d_eps=sweep.reference_d_eps, **{**tight, "rule": r})
+            if rr.completed:
+                same[r] = rr
+        etol = cfg.numerics.equilibrium_tol
+        settings = [(r, "fixed", d, None, etol) for r in sweep.rules for d in sweep.d_eps]
+        settings += [(r, "adaptive", sweep.adaptive_d_eps, t, etol) for r in sweep.rules for t in sweep.error_tols]
+        base = cfg.numerics
+        # the config's own numerics at each solver tolerance (and at its own)
+        settings += [(base.rule, base.step_control, base.d_eps,
+                      base.error_tol if base.step_control == "adaptive" else None, tol)
+                     for tol in dict.fromkeys((etol,) + tuple(sweep.tolerances))]
+        settings = list(dict.fromkeys(settings))
+        for rule, mode, d, et, tol in settings:
+            num = dict(rule=rule, step_control=mode, d_eps=d, equilibrium_tol=tol)
+            if et is not None:
+                num["error_tol"] = et
+            res, t = _run(cfg, test, sweep.repeats, **num)
+            row = dict(test=test.name, rule=rule, step_control=mode, d_eps=d, error_tol=et, equilibrium_tol=tol,
+                       time_s=t, increments=res.meta.get("increments", 0), status=res.status)
             if res.completed:
                 row.update(errors(res, ref))
+                if rule in same:
+                    row.update({f"int_{k}": v for k, v in errors(res, same[rule]).items()})
             rows.append(row)
-            log(f"  {rule:<14} d_eps {d:<8g} tol {tol:<7g} {t:7.2f} s  "
-                + (f"q max {row['err_q_max']:.2e}  e max {row['err_e_max']:.2e}" if res.completed else res.status))
+            step = f"d_eps {d:<8g}" if mode == "fixed" else f"adaptive {et:<5g}"
+            log(f"  {rule:<14} {step} tol {tol:<7g} {t:7.2f} s  {row['increments']:5d} increments  "
+                + (f"q max {row['err_q_max']:.2e}  e max {row['err_e_max']:.2e}  (time integration: q "
+                   f"{row.get('int_err_q_max', np.nan):.2e}, e {row.get('int_err_e_max', np.nan):.2e})"
+                   if res.completed else res.status))
     return pd.DataFrame(rows), refs
 
 
-def fastest_under(df: pd.DataFrame, target: float) -> pd.DataFrame:
-    """Per test, the fastest completed setting whose q and e max errors are <= target."""
-    ok = df[(df["status"].isin(["completed", "liquefied"])) & (df["err_q_max"] <= target) & (df["err_e_max"] <= target)]
-    return ok.sort_values("time_s").groupby("test", sort=False).head(1)
+def fastest_under(df: pd.DataFrame, target: float, prefix: str = "", by: tuple[str, ...] = ("test",)) -> pd.DataFrame:
+    """Per test (or per ``by`` group), the fastest completed setting whose q and e max errors
+    are <= target; prefix "int_" takes the time-integration errors (same-rule reference)."""
+    q, e = f"{prefix}err_q_max", f"{prefix}err_e_max"
+    if q not in df:
+        return df.iloc[0:0]
+    ok = df[(df["status"].isin(["completed", "liquefied"])) & (df[q] <= target) & (df[e] <= target)]
+    return ok.sort_values("time_s").groupby(list(by), sort=False).head(1)
 
 
 def work_precision_figure(df: pd.DataFrame, test: str):
@@ -113,14 +144,19 @@ def work_precision_figure(df: pd.DataFrame, test: str):
 
     fig, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
     d = df[df["test"] == test]
-    for rule, g in d.groupby("rule", sort=False):
+    colors = {}
+    d = d[d["equilibrium_tol"] == d["equilibrium_tol"].mode().iloc[0]]
+    for (rule, mode), g in d.groupby(["rule", "step_control"], sort=False):
         g = g.sort_values("time_s")
         ok = g[g["err_q_max"].notna()] if "err_q_max" in g else g.iloc[0:0]
-        (ln,) = ax.loglog(ok["time_s"], ok["err_q_max"], "o-", label=rule)
+        kw = {"color": colors[rule]} if rule in colors else {}
+        (ln,) = ax.loglog(ok["time_s"], ok["err_q_max"], "o-" if mode == "adaptive" else "s--",
+                          label=f"{rule}, {mode}", **kw)
+        colors[rule] = ln.get_color()
         bad = g[g["status"] == "failed"]
         if len(bad):
             ax.plot(bad["time_s"], np.full(len(bad), np.nanmax(d.get("err_q_max", pd.Series([1.0])))), "x",
-                    color=ln.get_color(), ms=9, label=f"{rule} (failed)")
+                    color=ln.get_color(), ms=9, label=f"{rule}, {mode} (failed)")
     ax.set_xlabel("run time [s] (median)")
     ax.set_ylabel("max |q - q_ref| / max|q_ref| [-]")
     ax.set_title(f"work-precision: {test}", fontsize=10)

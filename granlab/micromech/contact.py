@@ -108,12 +108,19 @@ def _phi_consts(pp):
 
 
 @_jit
-def _phi(pp, f):
-    """Normal 'potential' of the power law: d(phi)/df = 1/k_n(f); linear below the floor."""
+def _normal_law(pp, f):
+    """The normal law at force f: its 'potential' phi, d(phi)/df = 1/k_n(f), and k_n(f)
+    (one power evaluated); linear below the floor, with k_n = k_n(f_floor)."""
     c, k_floor, phi_floor = _phi_consts(pp)
     if f.real >= pp[FFLOOR]:
-        return f ** (1.0 - pp[NE]) / c
-    return phi_floor + (f - pp[FFLOOR]) / k_floor
+        w = (f / pp[FREF]) ** pp[NE]
+        return f / (w * pp[FREF] ** pp[NE] * c), pp[KN0] * w
+    return phi_floor + (f - pp[FFLOOR]) / k_floor, k_floor + 0.0 * f
+
+
+@_jit
+def _phi(pp, f):
+    return _normal_law(pp, f)[0]
 
 
 @_jit
@@ -135,6 +142,8 @@ def _cap_g(pp, fn, fn0):
 @_jit
 def _radius(pp, fn, fn0):
     """Yield-surface radius r_s in eta-space: m sqrt(g) (paper Eq. 3, vector form)."""
+    if pp[CAP] == 0.0:
+        return pp[M] + 0.0 * fn
     g = _cap_g(pp, fn, fn0)
     if g.real <= 1e-12:
         g = 1e-12 + 0.0 * g
@@ -158,10 +167,11 @@ def _normal_flow(pp, a1, a2, q1, q2, r_ef, ad):
 
 
 @_jit
-def _hardening(pp, fn, a1, a2, q1, q2, r_ef, ab):
-    """d alpha per unit multiplier (paper Eq. 5): h_eff r_ef (ab s - alpha)."""
+def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
+    """d alpha per unit multiplier (paper Eq. 5): h_eff r_ef (ab s - alpha), with k_n = kn
+    at f_n = fn."""
     if pp[HSCALED] != 0.0:
-        h_eff = pp[H] * _kn(pp, fn) / fn
+        h_eff = pp[H] * kn / fn
     else:
         h_eff = pp[H] + 0.0 * fn
     return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
@@ -188,22 +198,39 @@ def _trial(pp, x, d, xo):
 
 
 @_jit
-def _residual(pp, x, d, v, ab, ad, E, out):
+def _x_consts(pp, x, cx):
+    """What the return needs of the committed state alone: phi(f_n), k_n(f_n) / f_n and
+    the X-term factor X exp(-V r_s) (computed once per return, not per residual)."""
+    phi_a, kn_a = _normal_law(pp, x[0])
+    cx[0] = phi_a
+    cx[1] = kn_a / x[0]
+    cx[2] = pp[X] * np.exp(-pp[V] * _radius(pp, x[0], x[5]))
+
+
+@_jit
+def _residual(pp, x, cx, d, v, ab, ad, E, out):
     """Backward-Euler return from the committed state x = (f_n, f_r, alpha, f_n0) under
     the increment d = (d_n, d_r), at the trial unknowns v.
 
     Open wedge, v = (f_n, alpha): s = unit(z_trial) and the multiplier follow from
     |z| = r_s f_n in closed form.  Capped surface, v = (f_n, alpha, f_n0, multiplier):
     z = z_trial / (1 + k_r lam / f_n), which stays defined at the cap tip.
+    cx: _x_consts of x.
     Writes the residuals E and the end state out = (f_n, f_r, alpha, f_n0, lam)."""
     fn_a, f0_a = x[0], x[5]
     fn, a1, a2 = v[0], v[1], v[2]
-    ksec, dphi = _secant(pp, fn_a, fn)
+    phi_n, kn = _normal_law(pp, fn)
+    # secant normal stiffness between fn_a and fn on the elastic law (as _secant)
+    dphi = phi_n - cx[0]
+    if abs(dphi.real) <= 1e-13 * pp[FREF] / pp[KN0]:
+        ksec = cx[1] * fn_a + 0.0 * dphi
+    else:
+        ksec = (fn - fn_a) / dphi
     kr = pp[KRR] * ksec
-    expo = pp[X] * np.exp(-pp[V] * _radius(pp, fn_a, f0_a))
+    expo = cx[2]
     z1 = x[1] + kr * (d[1] - expo * x[1] / fn_a) - fn * a1
     z2 = x[2] + kr * (d[2] - expo * x[2] / fn_a) - fn * a2
-    scale_n = _kn(pp, fn_a) / fn_a
+    scale_n = cx[1]
     if pp[CAP] == 0.0:
         f0 = f0_a + 0.0 * fn
         rho = (z1 * z1 + z2 * z2) ** 0.5
@@ -226,7 +253,7 @@ def _residual(pp, x, d, v, ab, ad, E, out):
         fr1 = fn * a1 + z1
         fr2 = fn * a2 + z2
     Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
-    h1, h2 = _hardening(pp, fn, a1, a2, q1, q2, r_ef, ab)
+    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
     E[0] = (dphi - (d[0] - lam * Rn)) * scale_n
     E[1] = a1 - x[3] - lam * h1
     E[2] = a2 - x[4] - lam * h2
@@ -311,9 +338,11 @@ def _max_abs(E, n):
 
 
 @_jit
-def _substep(pp, x, d, ab, ad, xo, T, nin):
+def _substep(pp, x, d, ab, ad, xo, T, nin, vg):
     """Integrate the increment d from x.  Writes the end state xo (6,) and
-    T (6, nin) = d xo / d (d, x)[:nin].  Returns a status code."""
+    T (6, nin) = d xo / d (d, x)[:nin].  vg (5,): a starting point of the return
+    (used where vg[0] > 0; on a plastic return it receives the converged unknowns, else
+    vg[0] = 0).  Returns a status code."""
     nu = 5 if pp[CAP] != 0.0 else 3
     tol = pp[TOL]
     h = COMPLEX_STEP
@@ -326,14 +355,23 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
     F = z1 * z1 + z2 * z2 - S * _cap_g(pp, fn_t, x[5])
     if open_c or not F / max(S, 1e-300) > 1e-12:
         _trial_tangent(pp, x, d, nin, T)
+        vg[0] = 0.0
         return _OPEN if open_c else _ELASTIC
-    # Newton on v, from the trial normal force (or the committed one where the trial
-    # opens the contact: plastic dilation may keep it closed) and the committed alpha
+    # Newton on v, from the given start (the return of a nearby increment), else from the
+    # trial normal force (or the committed one where the trial opens the contact: plastic
+    # dilation may keep it closed) and the committed alpha
     v = np.zeros(5)
-    v[0] = fn_t if fn_t > 0.5 * x[0] else x[0]
-    v[1], v[2], v[3] = x[3], x[4], x[5]
+    if vg[0] > 0.0:
+        for i in range(5):
+            v[i] = vg[i]
+    else:
+        v[0] = fn_t if fn_t > 0.5 * x[0] else x[0]
+        v[1], v[2], v[3] = x[3], x[4], x[5]
+    vg[0] = 0.0
     E = np.zeros(5)
     out = np.zeros(7)
+    cx = np.zeros(3)
+    _x_consts(pp, x, cx)
     vt = np.zeros(5)
     Et = np.zeros(5)
     J = np.zeros((5, 5))
@@ -343,7 +381,8 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
     dc = d.astype(np.complex128)
     Ec = np.zeros(5, np.complex128)
     oc = np.zeros(7, np.complex128)
-    _residual(pp, x, d, v, ab, ad, E, out)
+    cxc = cx.astype(np.complex128)
+    _residual(pp, x, cx, d, v, ab, ad, E, out)
     prev = np.inf
     converged = False
     collapsed = False
@@ -364,7 +403,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
             for i in range(5):
                 vc[i] = v[i]
             vc[k] += 1j * h
-            _residual(pp, xc, dc, vc, ab, ad, Ec, oc)
+            _residual(pp, xc, cxc, dc, vc, ab, ad, Ec, oc)
             for i in range(nu):
                 J[i, k] = Ec[i].imag / h
         for i in range(nu):
@@ -383,7 +422,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
         for ls in range(6):
             for i in range(5):
                 vt[i] = v[i] + step * rhs[i, 0] if i < nu else v[i]
-            _residual(pp, x, d, vt, ab, ad, Et, out)
+            _residual(pp, x, cx, d, vt, ab, ad, Et, out)
             if _max_abs(Et, nu) <= max(res, 10 * tol) or ls == 5:
                 break
             step *= 0.5
@@ -395,7 +434,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
             collapsed = True
         else:
             return _NOCONV
-    _residual(pp, x, d, v, ab, ad, E, out)
+    _residual(pp, x, cx, d, v, ab, ad, E, out)
     # contacts pulled open, or whose return lands on a negative multiplier, keep the
     # elastic trial (with the floor stiffness of the normal law in tension)
     if collapsed or out[6] < 0.0:
@@ -406,6 +445,8 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
         xo[i] = out[i]
     if pp[CAP] == 0.0:
         xo[5] = x[5]
+    for i in range(5):
+        vg[i] = v[i]
     # algorithmic tangent by the implicit function theorem at the converged return:
     # d out/d in = d out/d in|_v - d out/d v J_v^-1 dE/d in|_v
     Dov = np.zeros((6, 5))
@@ -413,7 +454,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
         for i in range(5):
             vc[i] = v[i]
         vc[k] += 1j * h
-        _residual(pp, xc, dc, vc, ab, ad, Ec, oc)
+        _residual(pp, xc, cxc, dc, vc, ab, ad, Ec, oc)
         for i in range(nu):
             J[i, k] = Ec[i].imag / h
         for i in range(6):
@@ -422,12 +463,15 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
         vc[i] = v[i]
     B = np.zeros((5, nin))
     Doi = np.zeros((6, nin))
+    cxp = np.zeros(3, np.complex128)
     for k in range(nin):
         if k < 3:
             dc[k] += 1j * h
+            _residual(pp, xc, cxc, dc, vc, ab, ad, Ec, oc)
         else:
             xc[k - 3] += 1j * h
-        _residual(pp, xc, dc, vc, ab, ad, Ec, oc)
+            _x_consts(pp, xc, cxp)
+            _residual(pp, xc, cxp, dc, vc, ab, ad, Ec, oc)
         for i in range(nu):
             B[i, k] = -Ec[i].imag / h
         for i in range(6):
@@ -451,9 +495,11 @@ def _substep(pp, x, d, ab, ad, xo, T, nin):
 
 
 @_jit
-def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status):
+def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status, V):
     """All contacts: integrate dd (N, 3) in `SUBSTEPS` equal parts, with the tangent
-    K (N, 3, 3) = d(f_n, f_r)/d(delta).  Returns the index of a failed contact or -1."""
+    K (N, 3, 3) = d(f_n, f_r)/d(delta).  V (N, 5): starting points of the returns of a
+    single substep, overwritten by the converged ones.  Returns the index of a failed
+    contact or -1."""
     n_sub = int(pp[SUBSTEPS])
     nin = 3 if n_sub == 1 else 9
     x = np.zeros(6)
@@ -467,8 +513,9 @@ def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, s
         for k in range(3):
             d[k] = dd[a, k] / n_sub
         st_all = _ELASTIC
+        vg = V[a] if n_sub == 1 else np.zeros(5)
         for j in range(n_sub):
-            st = _substep(pp, x, d, ab, ad, xo, T, nin)
+            st = _substep(pp, x, d, ab, ad, xo, T, nin, vg)
             if st < 0:
                 status[a] = st
                 return a
@@ -500,6 +547,7 @@ class ContactInfo:
     n_plastic: int = 0
     n_open: int = 0
     substeps: int = 0
+    start: np.ndarray | None = None  # (N, 5) converged returns (row 0 <= 0: elastic)
 
 
 _REASONS = {_SINGULAR: "singular local Jacobian in the contact return",
@@ -507,10 +555,13 @@ _REASONS = {_SINGULAR: "singular local Jacobian in the contact return",
 
 
 def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad: float,
-                           pp: np.ndarray | None = None):
+                           pp: np.ndarray | None = None, start: np.ndarray | None = None):
     """Integrate the local displacement increments dd (N, 3) from the committed state
     (fn (N,), fr (N, 2), al (N, 2), fn0 (N,)).  Returns (fn, fr, al, fn0, K, info) with
     K (N, 3, 3) = d f_local / d delta_local, the exact algorithmic tangent.
+    ``start`` (N, 5), optional: the unknowns of the returns of a nearby increment, where
+    the local Newton starts (rows with start[:, 0] <= 0 start from the elastic trial);
+    info.start holds this call's converged returns for the next call.
     Raises ContactFailure naming the contact and the reason."""
     pp = p.packed() if pp is None else pp
     fn = np.ascontiguousarray(fn, dtype=float)
@@ -518,11 +569,12 @@ def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad:
     o_fn, o_fr, o_al, o_f0 = np.empty(N), np.empty((N, 2)), np.empty((N, 2)), np.empty(N)
     K = np.empty((N, 3, 3))
     status = np.zeros(N, dtype=np.int64)
+    V = np.zeros((N, 5)) if start is None else np.array(start, dtype=float)
     bad = _integrate_all(pp, fn, np.ascontiguousarray(fr, dtype=float), np.ascontiguousarray(al, dtype=float),
                          np.ascontiguousarray(fn0, dtype=float), np.ascontiguousarray(dd, dtype=float),
-                         float(ab), float(ad), o_fn, o_fr, o_al, o_f0, K, status)
+                         float(ab), float(ad), o_fn, o_fr, o_al, o_f0, K, status, V)
     if bad >= 0:
         raise ContactFailure(f"{_REASONS[int(status[bad])]} (direction {bad + 1}, f_n = {fn[bad]:.4g} N)")
     info = ContactInfo(int(np.count_nonzero(status == _PLASTIC)), int(np.count_nonzero(status == _OPEN)),
-                       max(1, int(p.substeps)))
+                       max(1, int(p.substeps)), V)
     return o_fn, o_fr, o_al, o_f0, K, info

@@ -140,9 +140,10 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
     bj = np.tile(rows, (1, 3)).ravel()
     Lc = c * cp.L  # (N, 3, 6)
 
+    warm = [None]  # the returns of the current iterate start those of the next
+
     def evaluate(dd):
-        out = integrate_with_tangent(cparams, fn, fr, al, fn0, dd, ab, ad, pp)
-        return out
+        return integrate_with_tangent(cparams, fn, fr, al, fn0, dd, ab, ad, pp, warm[0])
 
     def residual(dd, dsig, deps, contact):
         f = np.concatenate([contact[0][:, None], contact[1]], axis=1)
@@ -177,6 +178,7 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
         raise IncrementFailure(f"contact law failed at the predictor: {reason}",
                                SolveInfo(False, 0, np.inf, 0, 0, reason))
     _, dd, dsig, contact = best
+    warm[0] = contact[5].start
     R, merit = residual(dd, dsig, deps, contact)
     total_sub += contact[5].substeps
     it = 0
@@ -241,6 +243,7 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
             raise IncrementFailure(info.reason, info)
         m_t, dd_t, ds_t, de_t, ct, R_t, step, kind = trial
         dd, dsig, deps, contact, R, merit = dd_t, ds_t, de_t, ct, R_t, m_t
+        warm[0] = contact[5].start
         if _DEBUG:
             print("  newton", it, "merit", merit, "step", step, kind, "npl", ct[5].n_plastic)
     if not np.isfinite(merit):
