@@ -8,26 +8,32 @@ title: Karlsruhe fine sand, drained TMD tests (CMA-ES)
 sand: karlsruhe_fine_sand
 run_config: karlsruhe_drained.yaml
 tests: [TMD2, TMD5, TMD7, TMD10, TMD17, TMD20, TMD22, TMD25]
+# Start: the provisional set, except its critical state line, which was fitted to the end
+# states of all 25 drained tests; here it starts from a fit to the eight tests' own end
+# states (experiments/karlsruhe_csl.py on them is ill-posed with two pressure levels, so
+# xi = 0.5 was fixed and e_ref, lambda fitted: 0.986, 0.0398, rms 0.023 in e), and all three
+# are free, so nothing of the 17 predicted drained tests enters the calibration.
 parameters:
-  kn0_N_per_mm: {lower: 10.0, upper: 500.0, scale: log}   # normal contact stiffness [N/mm]
+  kn0_N_per_mm: {lower: 5.0, upper: 1000.0, scale: log}  # normal contact stiffness [N/mm]
   phi_c_deg: {lower: 26.0, upper: 38.0}                   # critical friction angle [deg]
-  e_ref: {lower: 0.90, upper: 1.15}                       # CSL void ratio at p = 0 [-]
-  n_b: {lower: 0.2, upper: 4.0}                           # bounding exponent [-]
-  n_d: {lower: 0.5, upper: 6.0}                           # dilatancy exponent [-]
-  A_d: {lower: 0.1, upper: 3.0, scale: log}               # dilatancy constant [-]
-  h: {lower: 0.5, upper: 50.0, scale: log}                # hardening constant [-]
+  e_ref: {lower: 0.90, upper: 1.30, start: 0.986}         # CSL void ratio at p = 0 [-]
+  lambda: {lower: 0.005, upper: 0.5, scale: log, start: 0.0398}  # CSL constant [-]
+  xi: {lower: 0.1, upper: 1.0, start: 0.5}                # CSL exponent [-]
+  n_b: {lower: 0.1, upper: 5.0}                           # bounding exponent [-]
+  n_d: {lower: 0.2, upper: 8.0}                           # dilatancy exponent [-]
+  A_d: {lower: 0.05, upper: 5.0, scale: log}              # dilatancy constant [-]
+  # hardening: the Hostun value 5.34 makes q peak within 0.5 % strain where these tests
+  # harden over 5-10 %; runs of TMD2 and TMD25 (calibration tests) put h near 0.03-0.1
+  h: {lower: 0.005, upper: 50.0, scale: log, start: 0.1}  # hardening constant [-]
 curves: {q_kPa: 1.0, eps_v: 1.0}
 objective: mean_nrmse
 penalty: 1000.0
 optimizer:
   population: 12
   sigma0: 0.25
-  budget: 1500
+  budget: 1200
   seed: 2026
   restarts: 1
-# coarser than the run config (37 directions, d_eps = 1e-3) for speed; check the best set at the
-# run config's numerics afterwards (granlab run with the best sand)
-numerics:
-  rule: bazant_oh_21
-  d_eps: 0.002
+# numerics: those of the run config (37 directions, adaptive increments), so that the
+# predictions with configs/karlsruhe_*.yaml use the very model that was fitted
 best_sets: {k: 5, min_distance: 0.1}

@@ -1,8 +1,12 @@
 #!/usr/bin/env python3
-"""Fit e_c = e_ref exp[-lambda (p/100 kPa)^xi] (paper Eq. 7) to the end states of the
-Karlsruhe drained tests TMD1-25 (mean e and p over eps_a >= 20 %), for the provisional
-sand set configs/sands/karlsruhe_fine_sand.yaml.  Prints the fitted constants."""
+"""Fit e_c = e_ref exp[-lambda (p/100 kPa)^xi] (paper Eq. 7) to the end states of
+Karlsruhe drained tests (mean e and p over eps_a >= 20 %).  Prints the fitted constants.
 
+    python experiments/karlsruhe_csl.py                 # TMD1-25: the provisional set
+    python experiments/karlsruhe_csl.py TMD2 TMD5 ...   # only these (a calibration's own tests)
+"""
+
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +16,9 @@ from granlab.experiments import load_experiment
 
 here = Path(__file__).resolve().parent / "karlsruhe_fine_sand"
 pts = []
-for i in range(1, 26):
-    d, _ = load_experiment(here / f"TMD{i}.csv")
+names = sys.argv[1:] or [f"TMD{i}" for i in range(1, 26)]
+for name in names:
+    d, _ = load_experiment(here / f"{name}.csv")
     tail = d[d["eps_a"] >= 0.20]
     pts.append((tail["p_kPa"].mean(), tail["e"].mean()))
 p, e = np.array(pts).T
@@ -24,4 +29,4 @@ def res(x):
 
 
 fit = least_squares(res, [1.0, 0.1, 0.5], bounds=([0.1, 1e-4, 0.01], [5, 10, 2]))
-print(f"e_ref = {fit.x[0]:.4f}, lambda = {fit.x[1]:.4f}, xi = {fit.x[2]:.4f}, rms = {np.sqrt(np.mean(fit.fun**2)):.4f}")
+print(f"{len(names)} tests: e_ref = {fit.x[0]:.4f}, lambda = {fit.x[1]:.4f}, xi = {fit.x[2]:.4f}, rms = {np.sqrt(np.mean(fit.fun**2)):.4f}")

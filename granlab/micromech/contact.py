@@ -494,14 +494,49 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg):
     return _PLASTIC
 
 
+MAX_SPLIT = 64  # a contact whose return fails is re-integrated in up to this many substeps
+
+
 @_jit
-def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status, V):
+def _integrate_one(pp, x, dd_a, ab, ad, n_sub, vg, T, Tacc, Tn, xo, d):
+    """One contact from x (overwritten by the end state) over dd_a in n_sub equal
+    substeps; Tacc receives d(end state)/d(dd_a).  Returns the status (< 0: failure)."""
+    nin = 3 if n_sub == 1 else 9
+    for k in range(3):
+        d[k] = dd_a[k] / n_sub
+    st_all = _ELASTIC
+    for j in range(n_sub):
+        st = _substep(pp, x, d, ab, ad, xo, T, nin, vg)
+        if st < 0:
+            return st
+        if st == _PLASTIC or (st == _OPEN and st_all != _PLASTIC):
+            st_all = st
+        # chain: d x_{j+1}/d dd = T_d / n_sub + T_x d x_j / d dd
+        for i in range(6):
+            for k in range(3):
+                s = T[i, k] / n_sub
+                if nin == 9 and j > 0:
+                    for r in range(6):
+                        s += T[i, 3 + r] * Tacc[r, k]
+                Tn[i, k] = s
+        for i in range(6):
+            x[i] = xo[i]
+            for k in range(3):
+                Tacc[i, k] = Tn[i, k]
+    return st_all
+
+
+@_jit
+def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status, V, n_split):
     """All contacts: integrate dd (N, 3) in `SUBSTEPS` equal parts, with the tangent
     K (N, 3, 3) = d(f_n, f_r)/d(delta).  V (N, 5): starting points of the returns of a
-    single substep, overwritten by the converged ones.  Returns the index of a failed
-    contact or -1."""
-    n_sub = int(pp[SUBSTEPS])
-    nin = 3 if n_sub == 1 else 9
+    single substep, overwritten by the converged ones.  A contact whose return fails
+    (a slip far beyond the elastic range, where the local Newton may not find the
+    solution of one backward-Euler step) is integrated again from its committed state
+    in 4, 16, ... up to MAX_SPLIT times more substeps: the same scheme on a finer
+    subdivision; n_split (N,) receives the substeps used.  Returns the index of a
+    contact that failed even so, or -1."""
+    n_base = int(pp[SUBSTEPS])
     x = np.zeros(6)
     xo = np.zeros(6)
     d = np.zeros(3)
@@ -509,31 +544,18 @@ def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, s
     Tacc = np.zeros((6, 3))
     Tn = np.zeros((6, 3))
     for a in range(fn.shape[0]):
-        x[0], x[1], x[2], x[3], x[4], x[5] = fn[a], fr[a, 0], fr[a, 1], al[a, 0], al[a, 1], fn0[a]
-        for k in range(3):
-            d[k] = dd[a, k] / n_sub
-        st_all = _ELASTIC
-        vg = V[a] if n_sub == 1 else np.zeros(5)
-        for j in range(n_sub):
-            st = _substep(pp, x, d, ab, ad, xo, T, nin, vg)
-            if st < 0:
-                status[a] = st
-                return a
-            if st == _PLASTIC or (st == _OPEN and st_all != _PLASTIC):
-                st_all = st
-            # chain: d x_{j+1}/d dd = T_d / n_sub + T_x d x_j / d dd
-            for i in range(6):
-                for k in range(3):
-                    s = T[i, k] / n_sub
-                    if nin == 9 and j > 0:
-                        for r in range(6):
-                            s += T[i, 3 + r] * Tacc[r, k]
-                    Tn[i, k] = s
-            for i in range(6):
-                x[i] = xo[i]
-                for k in range(3):
-                    Tacc[i, k] = Tn[i, k]
-        status[a] = st_all
+        n_sub = n_base
+        while True:
+            x[0], x[1], x[2], x[3], x[4], x[5] = fn[a], fr[a, 0], fr[a, 1], al[a, 0], al[a, 1], fn0[a]
+            vg = V[a] if n_sub == 1 else np.zeros(5)
+            st = _integrate_one(pp, x, dd[a], ab, ad, n_sub, vg, T, Tacc, Tn, xo, d)
+            if st >= 0 or n_sub * 4 > n_base * MAX_SPLIT:
+                break
+            n_sub *= 4
+        status[a] = st
+        n_split[a] = n_sub
+        if st < 0:
+            return a
         o_fn[a], o_fr[a, 0], o_fr[a, 1], o_al[a, 0], o_al[a, 1], o_f0[a] = x[0], x[1], x[2], x[3], x[4], x[5]
         for i in range(3):
             for k in range(3):
@@ -570,11 +592,13 @@ def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad:
     K = np.empty((N, 3, 3))
     status = np.zeros(N, dtype=np.int64)
     V = np.zeros((N, 5)) if start is None else np.array(start, dtype=float)
+    n_split = np.zeros(N, dtype=np.int64)
     bad = _integrate_all(pp, fn, np.ascontiguousarray(fr, dtype=float), np.ascontiguousarray(al, dtype=float),
                          np.ascontiguousarray(fn0, dtype=float), np.ascontiguousarray(dd, dtype=float),
-                         float(ab), float(ad), o_fn, o_fr, o_al, o_f0, K, status, V)
+                         float(ab), float(ad), o_fn, o_fr, o_al, o_f0, K, status, V, n_split)
     if bad >= 0:
-        raise ContactFailure(f"{_REASONS[int(status[bad])]} (direction {bad + 1}, f_n = {fn[bad]:.4g} N)")
+        raise ContactFailure(f"{_REASONS[int(status[bad])]} (direction {bad + 1}, f_n = {fn[bad]:.4g} N, "
+                             f"also in {int(n_split[bad])} substeps)")
     info = ContactInfo(int(np.count_nonzero(status == _PLASTIC)), int(np.count_nonzero(status == _OPEN)),
-                       max(1, int(p.substeps)), V)
+                       int(np.max(n_split)) if N else 1, V)
     return o_fn, o_fr, o_al, o_f0, K, info
