@@ -8,9 +8,9 @@ Prints medians (and min/max) of wall time over repeats, measured in one run:
      37 directions, default numerics, in process;
  (2) the same with Bazant-Oh 21 and Lebedev-17 directions;
  (3) `granlab run configs/quickstart.yaml` as a whole process;
- (4) cost against the number of directions and against the number of increments,
-     with the cost per (increment x direction), which is constant if the cost grows
-     linearly.
+ (4) cost against the number of directions and against the number of increments
+     (fixed increments), with the cost per (increment x direction), which is constant if
+     the cost grows linearly.
 """
 
 from __future__ import annotations
@@ -33,10 +33,12 @@ from granlab.driver import run_test  # noqa: E402
 SAND = yaml.safe_load(open(ROOT / "configs" / "sands" / "hostun.yaml"))
 
 
-def cfg(rule="bazant_oh_37", d_eps=None, eps_end=0.20):
+def cfg(rule="bazant_oh_37", d_eps=None, eps_end=0.20, step_control=None):
     num = {"rule": rule}
     if d_eps is not None:
         num["d_eps"] = d_eps
+    if step_control is not None:
+        num["step_control"] = step_control
     return C.config_from_dict({"sand": SAND, "numerics": num, "tests": [{
         "name": "dense", "initial": {"p_kPa": 100, "e0": 0.60},
         "steps": [{"kind": "triaxial", "until": {"eps_a": eps_end}}]}]})
@@ -65,7 +67,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="5 % strain instead of 20 % in (4)")
     a = ap.parse_args(argv)
     default = C.NumericsConfig()
-    print(f"defaults: rule {default.rule}, d_eps {default.d_eps}, equilibrium_tol {default.equilibrium_tol}")
+    print(f"defaults: rule {default.rule}, {default.step_control} increments (error_tol {default.error_tol}, "
+          f"d_eps at most {default.d_eps}), equilibrium_tol {default.equilibrium_tol}")
     ts, res = timed(cfg(), a.repeats)
     n = res.meta["increments"]
     line("(1) Hostun dense, 20 %, bazant_oh_37", ts, f"  {n} increments, {1e3 * statistics.median(ts) / n:.2f} ms/increment")
@@ -80,15 +83,15 @@ def main(argv=None):
         ts.append(time.perf_counter() - t0)
     line("(3) granlab run configs/quickstart.yaml", ts)
     end = 0.05 if a.quick else 0.20
-    print(f"(4) cost, drained test to {end:.0%}:")
+    print(f"(4) cost, drained test to {end:.0%}, fixed increments (the same increments for every rule):")
     for rule in ("bazant_oh_21", "bazant_oh_33", "bazant_oh_37", "lebedev_15", "lebedev_17", "lebedev_19"):
-        c = cfg(rule, eps_end=end)
+        c = cfg(rule, d_eps=1e-3, eps_end=end, step_control="fixed")
         ts, res = timed(c, a.repeats)
         nd = len(__import__("granlab.micromech.directions", fromlist=["get_rule"]).get_rule(rule).w)
         ni = res.meta["increments"]
         line(f"    {rule:<14} N = {nd:3d}", ts, f"  {1e6 * statistics.median(ts) / (ni * nd):.1f} us per increment x direction")
     for d in (2e-3, 1e-3, 5e-4, 2.5e-4):
-        ts, res = timed(cfg(d_eps=d, eps_end=end), a.repeats)
+        ts, res = timed(cfg(d_eps=d, eps_end=end, step_control="fixed"), a.repeats)
         ni = res.meta["increments"]
         line(f"    d_eps = {d:.1e}, {ni:5d} increments", ts, f"  {1e3 * statistics.median(ts) / ni:.2f} ms per increment")
 

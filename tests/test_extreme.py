@@ -75,12 +75,18 @@ def test_fixed_one_percent_increments_stay_finite_and_drained():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", ["kn0_x0.001", "p0_1kPa"])
+@pytest.mark.parametrize("case", ["kn0_x0.001", "kn0_x1000", "p0_1kPa", "e0_1.1"])
 def test_failures_are_typed_and_located(case):
-    """Cases the solver does not get through yet must stop with the step, strain, state and
-    reason, keeping the finite rows computed so far."""
-    kw = {"kn0_x0.001": dict(kn0_N_per_mm=0.417), "p0_1kPa": dict(initial={"p_kPa": 1, "e0": 0.6})}[case]
-    res = run(**kw)
+    """Cases at the edge of the solver: each completes with the drained invariants, or stops
+    with the step, strain, state and reason, keeping the finite rows computed so far.
+    (Measured: the first three complete; e0 = 1.1 stops at 0.19 % strain: a contact return
+    that does not converge, also in 16 substeps.)"""
+    kw = {"kn0_x0.001": dict(kn0_N_per_mm=0.417), "kn0_x1000": dict(kn0_N_per_mm=417000.0),
+          "p0_1kPa": dict(initial={"p_kPa": 1, "e0": 0.6}),
+          # e0 = 1.1, far looser than critical: contacts lose their normal force to plastic
+          # contraction, where a return may have no solution; 3 cut-backs bound its cost
+          "e0_1.1": dict(initial={"p_kPa": 100, "e0": 1.1}, numerics={"max_cutbacks": 3})}[case]
+    res = run(**{"numerics": {}, **kw})
     if res.status == "failed":
         assert res.reason.startswith("step 1 (triaxial) stopped at eps_a = ")
         assert "p = " in res.reason and "e = " in res.reason

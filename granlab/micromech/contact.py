@@ -494,7 +494,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg):
     return _PLASTIC
 
 
-MAX_SPLIT = 64  # a contact whose return fails is re-integrated in up to this many substeps
+MAX_SPLIT = 16  # a contact whose return fails is re-integrated in up to this many substeps
 
 
 @_jit

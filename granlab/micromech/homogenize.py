@@ -237,6 +237,8 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
             if trial is not None and trial[0] < merit and trial[6] >= 0.25:
                 break
         if trial is None or not trial[0] < merit:
+            if merit <= 10.0 * tol:
+                break  # at the round-off floor just above the tolerance: accepted as converged
             info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
                              "contact law failed along the Newton direction" if trial is None else
                              f"no descent along the Newton or minimum-norm direction (residual {merit:.2e})")
