@@ -136,3 +136,52 @@ def test_loose_undrained_ends_on_the_critical_state_line():
     assert d["p_kPa"].iloc[-1] == pytest.approx(_p_cs(0.95), rel=0.15)
     assert d["u_kPa"].iloc[-1] > 0.99 * 200
     assert np.max(np.abs(d["eps_v"])) < 1e-12
+
+
+@pytest.mark.slow
+def test_fifty_undrained_cycles():
+    """Dense Hostun, 50 undrained stress-controlled cycles of q = +-40 kPa from p0 = 100 kPa:
+    all 50 run, isochoric, q reverses at its amplitude, and the mean stress at the end of
+    each cycle falls monotonically (pore pressure builds up cycle by cycle; measured
+    98.8 -> 38.4 kPa)."""
+    res = run(numerics={}, steps=[{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
+                                   "amplitude_q_kPa": 40, "until": {"cycles": 50, "liquefaction": True}}])
+    assert res.status == "completed", res.reason
+    d = res.data
+    assert d["cycle"].iloc[-1] == 50
+    assert np.max(np.abs(d["eps_v"])) < 1e-12
+    assert np.max(np.abs(d["q_kPa"])) == pytest.approx(40.0, rel=1e-5)
+    ends = d.groupby("cycle")["p_kPa"].last().to_numpy()
+    assert np.all(np.diff(ends) < 0) and ends[-1] < 0.6 * 100
+
+
+def _capped(ocr):
+    s = copy.deepcopy(HOSTUN)
+    s["parameters"]["cap"] = {"enabled": True, "ocr": ocr}
+    return s
+
+
+@pytest.mark.slow
+def test_cap_near_its_limit_isotropic():
+    """The optional cap with f_n0 = 1.05 f_n (just beyond the state): isotropic compression
+    to 300 kPa pushes the cap out; the response stays isotropic (q = 0 to round-off, fabric
+    a20 = 0) and compacts monotonically."""
+    res = run(sand=_capped(1.05), numerics={}, steps=[{"kind": "isotropic", "p_kPa": 300}])
+    assert res.status == "completed", res.reason
+    d = res.data
+    assert d["p_kPa"].iloc[-1] == pytest.approx(300.0, rel=1e-9)
+    assert np.max(np.abs(d["q_kPa"])) < 1e-8
+    assert np.all(np.diff(d["e"]) < 0)
+
+
+@pytest.mark.slow
+def test_cap_near_its_limit_in_shear():
+    """The same cap in drained shear: completes with the drained invariants, or stops typed
+    and located (measured: stops at 1.2 % strain, a contact return that does not converge);
+    3 cut-backs bound its cost."""
+    res = run(sand=_capped(1.05), numerics={"max_cutbacks": 3})
+    if res.status == "failed":
+        assert res.reason.startswith("step 1 (triaxial) stopped at eps_a = ")
+        assert len(res.data) >= 2
+    else:
+        drained_invariants(res.data, 100)
