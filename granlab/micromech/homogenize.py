@@ -21,6 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+import numba as nb
+
 from .contact import ContactFailure, ContactParams, integrate_with_tangent
 
 _DEBUG = bool(os.environ.get("GRANLAB_DEBUG"))
@@ -85,6 +87,103 @@ class IncrementFailure(RuntimeError):
         self.info = info
 
 
+K_COND_MAX = 1e8  # static condensation only where every contact tangent is this well conditioned
+S_RCOND_MIN = 1e-10  # and the condensed 6 x 6 compliance this well
+
+
+@nb.njit(cache=True, nogil=True)
+def _condense(K, L, G, Rc):
+    """Static condensation of the contact unknowns: with K_a invertible,
+    dd_a = K_a^-1 (L_a dsig - Rc_a), so the bordered system reduces to
+    S dsig = (G dd terms): S = sum G_a K_a^-1 L_a (6 x 6), g = sum G_a K_a^-1 Rc_a.
+    Returns (ok, Kinv, S, g); ok is False where a K_a is singular or ill-conditioned."""
+    N = K.shape[0]
+    Kinv = np.empty((N, 3, 3))
+    S = np.zeros((6, 6))
+    g = np.zeros(6)
+    KL = np.empty((3, 6))
+    kr = np.empty(3)
+    for a in range(N):
+        k = K[a]
+        c00 = k[1, 1] * k[2, 2] - k[1, 2] * k[2, 1]
+        c01 = k[1, 2] * k[2, 0] - k[1, 0] * k[2, 2]
+        c02 = k[1, 0] * k[2, 1] - k[1, 1] * k[2, 0]
+        det = k[0, 0] * c00 + k[0, 1] * c01 + k[0, 2] * c02
+        if not abs(det) > 0.0:
+            return False, Kinv, S, g
+        inv = Kinv[a]
+        inv[0, 0], inv[1, 0], inv[2, 0] = c00 / det, c01 / det, c02 / det
+        inv[0, 1] = (k[0, 2] * k[2, 1] - k[0, 1] * k[2, 2]) / det
+        inv[1, 1] = (k[0, 0] * k[2, 2] - k[0, 2] * k[2, 0]) / det
+        inv[2, 1] = (k[0, 1] * k[2, 0] - k[0, 0] * k[2, 1]) / det
+        inv[0, 2] = (k[0, 1] * k[1, 2] - k[0, 2] * k[1, 1]) / det
+        inv[1, 2] = (k[0, 2] * k[1, 0] - k[0, 0] * k[1, 2]) / det
+        inv[2, 2] = (k[0, 0] * k[1, 1] - k[0, 1] * k[1, 0]) / det
+        nk = 0.0
+        ni = 0.0
+        for j in range(3):
+            sk = abs(k[0, j]) + abs(k[1, j]) + abs(k[2, j])
+            si = abs(inv[0, j]) + abs(inv[1, j]) + abs(inv[2, j])
+            nk = max(nk, sk)
+            ni = max(ni, si)
+        if not nk * ni < K_COND_MAX:
+            return False, Kinv, S, g
+        for i in range(3):
+            for j in range(6):
+                KL[i, j] = inv[i, 0] * L[a, 0, j] + inv[i, 1] * L[a, 1, j] + inv[i, 2] * L[a, 2, j]
+            kr[i] = inv[i, 0] * Rc[a, 0] + inv[i, 1] * Rc[a, 1] + inv[i, 2] * Rc[a, 2]
+        for i in range(6):
+            for j in range(6):
+                S[i, j] += G[a, i, 0] * KL[0, j] + G[a, i, 1] * KL[1, j] + G[a, i, 2] * KL[2, j]
+            g[i] += G[a, i, 0] * kr[0] + G[a, i, 1] * kr[1] + G[a, i, 2] * kr[2]
+    return True, Kinv, S, g
+
+
+@nb.njit(cache=True, nogil=True)
+def _condensed_step(K, L, G, R, M, Nm, mixed):
+    """The Newton direction of the bordered (mixed) system by static condensation:
+    solve [S, -I; M, N] [dsig; deps] = [g - R_k; -R_r] (or S dsig = g - R_k under strain
+    control), then dd_a = K_a^-1 (L_a dsig - R_c,a).  Returns (ok, dx)."""
+    N = K.shape[0]
+    n3 = 3 * N
+    Rc = R[:n3].reshape(N, 3)
+    ok, Kinv, S, g = _condense(K, L, G, Rc)
+    nx = R.shape[0]
+    dx = np.zeros(nx)
+    if not ok:
+        return False, dx
+    m = 12 if mixed else 6
+    A = np.zeros((m, m))
+    b = np.zeros(m)
+    for i in range(6):
+        for j in range(6):
+            A[i, j] = S[i, j]
+        b[i] = g[i] - R[n3 + i]
+    if mixed:
+        for i in range(6):
+            A[i, 6 + i] = -1.0
+            for j in range(6):
+                A[6 + i, j] = M[i, j]
+                A[6 + i, 6 + j] = Nm[i, j]
+            b[6 + i] = -R[n3 + 6 + i]
+    y = np.linalg.solve(A, b)
+    for i in range(m):
+        if not np.isfinite(y[i]):
+            return False, dx
+        dx[n3 + i] = y[i]
+    for a in range(N):
+        r0 = -Rc[a, 0]
+        r1 = -Rc[a, 1]
+        r2 = -Rc[a, 2]
+        for j in range(6):
+            r0 += L[a, 0, j] * y[j]
+            r1 += L[a, 1, j] * y[j]
+            r2 += L[a, 2, j] * y[j]
+        for i in range(3):
+            dx[3 * a + i] = Kinv[a, i, 0] * r0 + Kinv[a, i, 1] * r1 + Kinv[a, i, 2] * r2
+    return True, dx
+
+
 def _direction(J: np.ndarray, rhs: np.ndarray, kind: str):
     """Solve J x = rhs: LU ('newton') or the minimum-norm least-squares solution of the
     row- and column-equilibrated system ('min-norm', SVD with a relative cut 1e-10)."""
@@ -141,6 +240,20 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
     Lc = c * cp.L  # (N, 3, 6)
 
     warm = [None]  # the returns of the current iterate start those of the next
+    eye6 = np.eye(6)
+
+    Mc = M_MPa if control is not None else eye6
+    Nc = control.N if control is not None else eye6
+
+    def condensed_newton(K, R):
+        """The Newton direction by static condensation of the contact unknowns (the same
+        vector as the bordered LU, at a fraction of its cost), or None where a contact
+        tangent is (nearly) singular: the bordered system then takes over."""
+        try:
+            ok, dx = _condensed_step(K, Lc, cp.G, R, Mc, Nc, control is not None)
+        except Exception:  # numba's LinAlgError for an exactly singular reduced system
+            return None
+        return dx if ok else None
 
     def evaluate(dd):
         return integrate_with_tangent(cparams, fn, fr, al, fn0, dd, ab, ad, pp, warm[0])
@@ -208,7 +321,9 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
         it += 1
         trial = None
         for kind in ("newton", "min-norm"):
-            dx = _direction(J, rhs, kind)
+            dx = condensed_newton(K, R) if kind == "newton" else None
+            if dx is None:
+                dx = _direction(J, rhs, kind)
             if dx is None:
                 continue
             step = 1.0
@@ -251,8 +366,16 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
     if not np.isfinite(merit):
         info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "non-finite residual")
         raise IncrementFailure(info.reason, info)
-    # the strain-driven tangent D = d sigma / d eps and S = d dd / d eps from the bordered
-    # (3N + 6) block of the converged matrix
+    # the strain-driven tangent D = d sigma / d eps and S = d dd / d eps: by condensation
+    # (D = S6^-1, S = K^-1 L D) where the contact tangents and S6 are well conditioned,
+    # else from the bordered (3N + 6) block of the converged matrix
+    ok, Kinv, S6, _ = _condense(contact[4], Lc, cp.G, np.zeros((N, 3)))
+    if ok and 1.0 / np.linalg.cond(S6, 1) > S_RCOND_MIN:
+        D = np.linalg.inv(S6)
+        S = np.einsum("aij,ajk->aik", Kinv, np.einsum("aij,jk->aik", Lc, D)).reshape(n3, 6)
+        if np.all(np.isfinite(D)) and np.all(np.isfinite(S)):
+            info = SolveInfo(True, it, merit, total_sub, contact[5].n_plastic)
+            return dsig, dd, contact[:4], D, S, info, deps
     J = J[:n3 + 6, :n3 + 6]
     rhs = np.zeros((n3 + 6, 6))
     rhs[n3:] = np.eye(6)
