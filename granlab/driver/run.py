@@ -178,11 +178,12 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
             h = h_nom
             err = 0.0
             n_inc = 0
+            q_prev = None  # the quantities of the last committed increment, while still current
             while True:
                 if n_inc >= num.max_increments:
                     raise TestFailure(si, kind, quantities(ctx.sigma, ctx.eps, ctx.e, ctx),
                                       f"no end condition met in {num.max_increments} increments")
-                q_old = quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
+                q_old = q_prev if q_prev is not None else quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
                 # the part of the step still to go, for targets reached exactly by size
                 h_try = h
                 last = False
@@ -270,7 +271,8 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                 n_inc += 1
                 stats["increments"] += 1
                 stats["outer_iterations"] += cinfo.outer
-                q_now = quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
+                q_now = q_new  # the committed state is the one q_new was computed for
+                q_prev = q_now
                 record(si, cinfo.inner, cinfo.residual, q_now)
                 if adaptive:
                     # the error of backward Euler grows with the square of the increment
@@ -288,6 +290,7 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                     ev, key, tv = events[0]
                     if ev == "reverse":
                         ctx.reversals += 1
+                        q_prev = None  # the cycle counters change
                         ctx.cyc_sign *= -1.0
                         ctx.cycle_eps_hist.append(q_now["eps_a"])
                     else:
