@@ -165,11 +165,11 @@ def convergence(
 ):
     """Error against run time: sweep increment, direction rule and tolerance against a reference.
 
-    Writes convergence.csv, reference.json and a work-precision plot per test, and names the
-    fastest setting whose errors of q and e stay under TARGET."""
+    Writes convergence.csv, reference.json, report.md and a work-precision plot per test, and
+    names the fastest setting whose errors of q and e stay under TARGET."""
     import json
 
-    from .analysis.convergence import Sweep, fastest_under, study, work_precision_figure
+    from .analysis.convergence import Sweep, fastest_under, report_markdown, study, work_precision_figure
     from .micromech.directions import get_rule
 
     cfg = _load(config)
@@ -187,6 +187,7 @@ def convergence(
     df.to_csv(out / "convergence.csv", index=False, float_format="%.6g")
     best = fastest_under(df, target)
     (out / "reference.json").write_text(json.dumps(refs, indent=2))
+    (out / "report.md").write_text(report_markdown(df, refs, target, reference_rule))
     for t in df["test"].unique():
         fig = work_precision_figure(df, t)
         fig.savefig(out / f"work_precision_{t}.png", dpi=130)

@@ -52,3 +52,5 @@ def test_convergence_command(tmp_path):
     # the reference checked against itself at twice its increment: smaller than any setting
     assert ref["self_check_2x_d_eps"]["err_q_max"] < tri["err_q_max"].min()
     assert "fastest setting" in r.output
+    rep = (out / "report.md").read_text()
+    assert "### small" in rep and "adaptive 0.01" in rep

@@ -163,3 +163,39 @@ def work_precision_figure(df: pd.DataFrame, test: str):
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     return fig
+
+
+def report_markdown(df: pd.DataFrame, refs: dict, target: float, reference_rule: str) -> str:
+    """A Markdown report of a study: per test, the reference and its self-check, then one
+    row per setting (run time, increments, errors against the rule's own reference and
+    against the reference rule), and the fastest settings under ``target``."""
+    pct = lambda v: "-" if pd.isna(v) else f"{100 * v:.2f}"  # noqa: E731
+    out = []
+    for test, d in df.groupby("test", sort=False):
+        ref = refs.get(test, {})
+        chk = ref.get("self_check_2x_d_eps", {})
+        out += [f"### {test}", "",
+                f"Reference: {ref.get('rule')}, fixed d_eps = {ref.get('d_eps')}, tolerances 1e-11 / 1e-9 "
+                f"({ref.get('time_s', float('nan')):.1f} s); the same at twice its increment differs by "
+                f"{pct(chk.get('err_q_max'))} % (q, max) and {pct(chk.get('err_e_max'))} % (e, max).", "",
+                "| rule | increments | equilibrium tol | run time [s] | steps | q rms [%] | q max [%] | e rms [%] | "
+                f"e max [%] | q max vs {reference_rule} [%] | e max vs {reference_rule} [%] |",
+                "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for _, r in d.iterrows():
+            step = (f"fixed {r['d_eps']:g}" if r["step_control"] == "fixed"
+                    else f"adaptive {r['error_tol']:g} (max {r['d_eps']:g})")
+            out.append(f"| {r['rule']} | {step} | {r['equilibrium_tol']:g} | {r['time_s']:.3f} | {int(r['increments'])} | "
+                       f"{pct(r.get('int_err_q_rms'))} | {pct(r.get('int_err_q_max'))} | {pct(r.get('int_err_e_rms'))} | "
+                       f"{pct(r.get('int_err_e_max'))} | {pct(r.get('err_q_max'))} | {pct(r.get('err_e_max'))} |"
+                       if r["status"] in ("completed", "liquefied") else
+                       f"| {r['rule']} | {step} | {r['equilibrium_tol']:g} | {r['time_s']:.3f} | {int(r['increments'])} | "
+                       f"{r['status']} | | | | | |")
+        out.append("")
+        best = fastest_under(d, target, "int_", ("test", "rule"))
+        for _, r in best.iterrows():
+            step = (f"fixed d_eps {r['d_eps']:g}" if r["step_control"] == "fixed"
+                    else f"adaptive, error_tol {r['error_tol']:g}")
+            out.append(f"- fastest with time-integration errors <= {100 * target:g} %, {r['rule']}: {step}, "
+                       f"{r['time_s']:.3f} s")
+        out.append("")
+    return "\n".join(out)
