@@ -69,6 +69,9 @@ def main(argv=None):
     default = C.NumericsConfig()
     print(f"defaults: rule {default.rule}, {default.step_control} increments (error_tol {default.error_tol}, "
           f"d_eps at most {default.d_eps}), equilibrium_tol {default.equilibrium_tol}")
+    t0 = time.perf_counter()
+    timed(cfg(eps_end=0.01), 1)  # warm-up: numba compiles on first use (cached on disk afterwards)
+    print(f"(0) first call in this process (loads or compiles the kernels): {time.perf_counter() - t0:.2f} s")
     ts, res = timed(cfg(), a.repeats)
     n = res.meta["increments"]
     line("(1) Hostun dense, 20 %, bazant_oh_37", ts, f"  {n} increments, {1e3 * statistics.median(ts) / n:.2f} ms/increment")

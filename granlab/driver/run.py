@@ -95,6 +95,7 @@ def _crossed(target, v0, v_old, v_new) -> bool:
 
 
 MIN_ADAPTIVE_FRACTION = 1e-4  # adaptive increments: the smallest, relative to d_eps (d_p_kPa)
+ADAPTIVE_FIRST_FRACTION = 1e-2  # adaptive increments: the first of a step, relative to d_eps (d_p_kPa)
 MAX_REJECTIONS = 12  # adaptive increments: retries of one increment with a smaller size
 
 
@@ -175,7 +176,9 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
             h_nom = P.nominal_increment(step, num)
             adaptive = num.step_control == "adaptive" and P.drive_kind(step) != P.RAMP
             h_min = MIN_ADAPTIVE_FRACTION * h_nom
-            h = h_nom
+            # adaptive: the first increment of a step is small and grows (x2 at most per
+            # increment) rather than starting at the largest and being rejected down
+            h = h_nom * ADAPTIVE_FIRST_FRACTION if adaptive else h_nom
             err = 0.0
             n_inc = 0
             q_prev = None  # the quantities of the last committed increment, while still current
