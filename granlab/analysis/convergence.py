@@ -137,31 +137,40 @@ def fastest_under(df: pd.DataFrame, target: float, prefix: str = "", by: tuple[s
 
 
 def work_precision_figure(df: pd.DataFrame, test: str):
+    """Error against run time (log-log), a line per direction rule and step control:
+    (a) against the reference rule (direction-rule and time-integration error together),
+    (b) against each rule's own fine reference (time-integration error alone)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
+    panels = [("err_q_max", "(a) against the reference rule")]
+    if "int_err_q_max" in df:
+        panels.append(("int_err_q_max", "(b) against the same rule's fine reference"))
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.0 * len(panels), 4.6), constrained_layout=True,
+                             squeeze=False)
     d = df[df["test"] == test]
-    colors = {}
     d = d[d["equilibrium_tol"] == d["equilibrium_tol"].mode().iloc[0]]
-    for (rule, mode), g in d.groupby(["rule", "step_control"], sort=False):
-        g = g.sort_values("time_s")
-        ok = g[g["err_q_max"].notna()] if "err_q_max" in g else g.iloc[0:0]
-        kw = {"color": colors[rule]} if rule in colors else {}
-        (ln,) = ax.loglog(ok["time_s"], ok["err_q_max"], "o-" if mode == "adaptive" else "s--",
-                          label=f"{rule}, {mode}", **kw)
-        colors[rule] = ln.get_color()
-        bad = g[g["status"] == "failed"]
-        if len(bad):
-            ax.plot(bad["time_s"], np.full(len(bad), np.nanmax(d.get("err_q_max", pd.Series([1.0])))), "x",
-                    color=ln.get_color(), ms=9, label=f"{rule}, {mode} (failed)")
-    ax.set_xlabel("run time [s] (median)")
-    ax.set_ylabel("max |q - q_ref| / max|q_ref| [-]")
-    ax.set_title(f"work-precision: {test}", fontsize=10)
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
+    for ax, (col, title) in zip(axes[0], panels):
+        colors = {}
+        for (rule, mode), g in d.groupby(["rule", "step_control"], sort=False):
+            g = g.sort_values("time_s")
+            ok = g[g[col].notna()] if col in g else g.iloc[0:0]
+            kw = {"color": colors[rule]} if rule in colors else {}
+            (ln,) = ax.loglog(ok["time_s"], ok[col], "o-" if mode == "adaptive" else "s--",
+                              label=f"{rule}, {mode}", **kw)
+            colors[rule] = ln.get_color()
+            bad = g[g["status"] == "failed"]
+            if len(bad):
+                ax.plot(bad["time_s"], np.full(len(bad), np.nanmax(d.get(col, pd.Series([1.0])))), "x",
+                        color=ln.get_color(), ms=9, label=f"{rule}, {mode} (failed)")
+        ax.set_xlabel("run time [s] (median)")
+        ax.set_ylabel("max |q - q_ref| / max|q_ref| [-]")
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.suptitle(f"work-precision: {test} (adaptive: error_tol; fixed: d_eps)", fontsize=10)
     return fig
 
 

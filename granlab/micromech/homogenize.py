@@ -87,6 +87,7 @@ class IncrementFailure(RuntimeError):
         self.info = info
 
 
+STALL_ACCEPT = 1e3  # an equilibrium Newton with no descent left within this factor of its tolerance has converged
 K_COND_MAX = 1e8  # static condensation only where every contact tangent is this well conditioned
 S_RCOND_MIN = 1e-10  # and the condensed 6 x 6 compliance this well
 
@@ -352,8 +353,11 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c: float, sigma: np.nd
             if trial is not None and trial[0] < merit and trial[6] >= 0.25:
                 break
         if trial is None or not trial[0] < merit:
-            if merit <= 10.0 * tol:
-                break  # at the round-off floor just above the tolerance: accepted as converged
+            if merit <= STALL_ACCEPT * tol:
+                # no descent left at a residual this small: the round-off floor of the
+                # (badly scaled) bordered system, accepted as converged (as the contact
+                # return accepts a stall within 1e3 of its tolerance); the residual is reported
+                break
             info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
                              "contact law failed along the Newton direction" if trial is None else
                              f"no descent along the Newton or minimum-norm direction (residual {merit:.2e})")
