@@ -328,6 +328,23 @@ def _trial_tangent(pp, x, d, nin, T):
 
 
 @_jit
+def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
+    """J = dE/dv and Dov = d out/dv at v, by complex step on the residual code."""
+    h = COMPLEX_STEP
+    for k in range(nu):
+        for i in range(5):
+            vc[i] = v[i]
+        vc[k] += 1j * h
+        _residual(pp, xc, cxc, dc, vc, ab, ad, Ec, oc)
+        for i in range(nu):
+            J[i, k] = Ec[i].imag / h
+        for i in range(6):
+            Dov[i, k] = oc[i].imag / h
+    for i in range(5):
+        vc[i] = v[i]
+
+
+@_jit
 def _max_abs(E, n):
     r = 0.0
     for i in range(n):
@@ -375,6 +392,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg):
     vt = np.zeros(5)
     Et = np.zeros(5)
     J = np.zeros((5, 5))
+    Dov = np.zeros((6, 5))
     rhs = np.zeros((5, 1))
     vc = np.zeros(5, np.complex128)
     xc = x.astype(np.complex128)
@@ -399,13 +417,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg):
             break
         prev = res
         # exact Jacobian by complex step on the same residual code
-        for k in range(nu):
-            for i in range(5):
-                vc[i] = v[i]
-            vc[k] += 1j * h
-            _residual(pp, xc, cxc, dc, vc, ab, ad, Ec, oc)
-            for i in range(nu):
-                J[i, k] = Ec[i].imag / h
+        _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov)
         for i in range(nu):
             rhs[i, 0] = -E[i]
         if not _solve_small(J, rhs, nu, 1):
@@ -449,16 +461,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg):
         vg[i] = v[i]
     # algorithmic tangent by the implicit function theorem at the converged return:
     # d out/d in = d out/d in|_v - d out/d v J_v^-1 dE/d in|_v
-    Dov = np.zeros((6, 5))
-    for k in range(nu):
-        for i in range(5):
-            vc[i] = v[i]
-        vc[k] += 1j * h
-        _residual(pp, xc, cxc, dc, vc, ab, ad, Ec, oc)
-        for i in range(nu):
-            J[i, k] = Ec[i].imag / h
-        for i in range(6):
-            Dov[i, k] = oc[i].imag / h
+    _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov)
     for i in range(5):
         vc[i] = v[i]
     B = np.zeros((5, nin))
