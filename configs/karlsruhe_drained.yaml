@@ -1,9 +1,11 @@
-# Karlsruhe fine sand, drained triaxial compression: eight of the TMD tests (they span density
-# and pressure), initial states as measured (first row of each file), with the PROVISIONAL sand
-# set (see configs/sands/karlsruhe_fine_sand.yaml).  granlab run reports NRMSE against the data;
-# granlab plot overlays them.
-title: Karlsruhe fine sand, drained triaxial (TMD subset) against the measurements
-sand: karlsruhe_fine_sand
+# Karlsruhe fine sand, drained triaxial compression: the eight TMD tests of the calibration
+# (they span density and pressure; configs/calibrate_karlsruhe.yaml), initial states as measured
+# (first row of each file), with the calibrated set (configs/sands/karlsruhe_fine_sand_calibrated.yaml;
+# the calibration itself starts from the provisional configs/sands/karlsruhe_fine_sand.yaml).
+# granlab run reports NRMSE against the data; granlab plot overlays them.
+# All 25 drained tests: configs/karlsruhe_drained_all.yaml.
+title: Karlsruhe fine sand, drained triaxial (the eight calibration tests) against the measurements
+sand: karlsruhe_fine_sand_calibrated
 numerics:
   rule: bazant_oh_37      # the paper's 37 contact directions; increments: adaptive (the defaults)
 tests:

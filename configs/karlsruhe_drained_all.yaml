@@ -1,9 +1,10 @@
 # Karlsruhe fine sand, drained triaxial compression TMD1-25 against the measurements; p0 and e0
 # from the first measured row; to 20 % axial strain.  configs/karlsruhe_drained.yaml holds the
 # eight of these used for calibration.
-# Written by experiments/karlsruhe_configs.py; sand: see configs/sands/.
+# Written by experiments/karlsruhe_configs.py; sand: the calibration on TMD2, 5, 7, 10, 17, 20,
+# 22, 25 (configs/sands/karlsruhe_fine_sand_calibrated.yaml, docs/calibration_karlsruhe.md).
 title: Karlsruhe fine sand, drained triaxial TMD1-25 against the measurements
-sand: karlsruhe_fine_sand
+sand: karlsruhe_fine_sand_calibrated
 numerics:
   rule: bazant_oh_37
 tests:

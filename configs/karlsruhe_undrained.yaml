@@ -1,9 +1,10 @@
 # Karlsruhe fine sand, undrained triaxial compression (TMU1-6) and extension (TMU7-12) against
 # the measurements; p0 from the first measured row, e0 from a third-party transcription (see the
 # experiment sidecars); each test sheared to the largest axial strain measured.
-# Written by experiments/karlsruhe_configs.py; sand: see configs/sands/.
+# Written by experiments/karlsruhe_configs.py; sand: the calibration on TMD2, 5, 7, 10, 17, 20,
+# 22, 25 (configs/sands/karlsruhe_fine_sand_calibrated.yaml, docs/calibration_karlsruhe.md).
 title: Karlsruhe fine sand, undrained triaxial TMU1-12 against the measurements
-sand: karlsruhe_fine_sand
+sand: karlsruhe_fine_sand_calibrated
 numerics:
   rule: bazant_oh_37
 tests:

@@ -25,14 +25,16 @@ HEADER_D = """\
 # Karlsruhe fine sand, drained triaxial compression TMD1-25 against the measurements; p0 and e0
 # from the first measured row; to 20 % axial strain.  configs/karlsruhe_drained.yaml holds the
 # eight of these used for calibration.
-# Written by experiments/karlsruhe_configs.py; sand: see configs/sands/.
+# Written by experiments/karlsruhe_configs.py; sand: the calibration on TMD2, 5, 7, 10, 17, 20,
+# 22, 25 (configs/sands/karlsruhe_fine_sand_calibrated.yaml, docs/calibration_karlsruhe.md).
 """
 
 HEADER = """\
 # Karlsruhe fine sand, undrained triaxial compression (TMU1-6) and extension (TMU7-12) against
 # the measurements; p0 from the first measured row, e0 from a third-party transcription (see the
 # experiment sidecars); each test sheared to the largest axial strain measured.
-# Written by experiments/karlsruhe_configs.py; sand: see configs/sands/.
+# Written by experiments/karlsruhe_configs.py; sand: the calibration on TMD2, 5, 7, 10, 17, 20,
+# 22, 25 (configs/sands/karlsruhe_fine_sand_calibrated.yaml, docs/calibration_karlsruhe.md).
 """
 
 
@@ -52,7 +54,7 @@ def main():
                        "until": {"eps_a": round(end, 4), "liquefaction": True}}],
             "experiment": {"path": f"../experiments/karlsruhe_fine_sand/{name}.csv"}})
     cfg = {"title": "Karlsruhe fine sand, undrained triaxial TMU1-12 against the measurements",
-           "sand": "karlsruhe_fine_sand",
+           "sand": "karlsruhe_fine_sand_calibrated",
            "numerics": {"rule": "bazant_oh_37"},
            "tests": tests}
     out = ROOT / "configs" / "karlsruhe_undrained.yaml"
@@ -69,7 +71,7 @@ def main():
                        "until": {"eps_a": 0.2}}],
             "experiment": {"path": f"../experiments/karlsruhe_fine_sand/{name}.csv"}})
     cfg = {"title": "Karlsruhe fine sand, drained triaxial TMD1-25 against the measurements",
-           "sand": "karlsruhe_fine_sand", "numerics": {"rule": "bazant_oh_37"}, "tests": tests}
+           "sand": "karlsruhe_fine_sand_calibrated", "numerics": {"rule": "bazant_oh_37"}, "tests": tests}
     out = ROOT / "configs" / "karlsruhe_drained_all.yaml"
     out.write_text(HEADER_D + yaml.safe_dump(cfg, sort_keys=False))
     print(f"wrote {out}")

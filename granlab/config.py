@@ -92,7 +92,7 @@ class NumericsConfig(_Strict):
         "it stays below error_tol, up to d_eps (d_p_kPa); fixed: increments of d_eps (d_p_kPa)")
     error_tol: float = Field(1e-2, gt=0, le=0.1, description="adaptive increments: local error estimate per "
                              "increment, relative to p [-], range (0, 0.1]")
-    d_eps: float = Field(1e-2, gt=0, le=0.05, description="strain increment of strain-driven steps (adaptive: "
+    d_eps: float = Field(5e-3, gt=0, le=0.05, description="strain increment of strain-driven steps (adaptive: "
                          "the largest) [-], range (0, 0.05]")
     d_p_kPa: float = Field(10.0, gt=0, description="mean-stress increment of isotropic steps (adaptive: the "
                            "largest) [kPa]")

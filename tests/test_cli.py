@@ -339,8 +339,8 @@ def test_convert_prints_canonical_yaml(tmp_path, runner):
     for key in ("rule", "step_control", "error_tol", "d_eps", "d_p_kPa", "equilibrium_tol", "control_tol",
                 "contact_tol", "contact_substeps", "max_cutbacks", "max_increments", "liquefaction_p_kPa"):
         assert key in num
-    # the quickstart leaves the increments to the defaults: adaptive, at most 1 % strain
-    assert num["equilibrium_tol"] == 1e-9 and num["d_eps"] == 0.01 and num["step_control"] == "adaptive"
+    # the quickstart leaves the increments to the defaults: adaptive, at most 0.5 % strain
+    assert num["equilibrium_tol"] == 1e-9 and num["d_eps"] == 0.005 and num["step_control"] == "adaptive"
     assert isinstance(data["sand"], dict)
     assert data["sand"]["name"] == "Hostun sand"
     assert data["sand"]["parameters"]["lambda"] == 0.43  # alias kept

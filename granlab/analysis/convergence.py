@@ -35,7 +35,7 @@ from ..driver import run_test
 class Sweep:
     d_eps: tuple[float, ...] = (2e-3, 1e-3, 5e-4, 2.5e-4)  # fixed increments
     error_tols: tuple[float, ...] = (3e-2, 1e-2, 3e-3, 1e-3)  # adaptive increments
-    adaptive_d_eps: float = 1e-2  # the largest adaptive increment
+    adaptive_d_eps: float | None = None  # the largest adaptive increment (None: the config's d_eps)
     rules: tuple[str, ...] = ("bazant_oh_21", "bazant_oh_33", "bazant_oh_37", "lebedev_17")
     tolerances: tuple[float, ...] = (1e-6, 1e-9)
     reference_rule: str = "lebedev_23"
@@ -99,7 +99,8 @@ def study(cfg: C.Config, sweep: Sweep, log=print) -> tuple[pd.DataFrame, dict]:
                 same[r] = rr
         etol = cfg.numerics.equilibrium_tol
         settings = [(r, "fixed", d, None, etol) for r in sweep.rules for d in sweep.d_eps]
-        settings += [(r, "adaptive", sweep.adaptive_d_eps, t, etol) for r in sweep.rules for t in sweep.error_tols]
+        cap = sweep.adaptive_d_eps or cfg.numerics.d_eps
+        settings += [(r, "adaptive", cap, t, etol) for r in sweep.rules for t in sweep.error_tols]
         base = cfg.numerics
         # the config's own numerics at each solver tolerance (and at its own)
         settings += [(base.rule, base.step_control, base.d_eps,
