@@ -8,7 +8,8 @@ executor of each worker count, --repeats times, and prints the median (min, max)
 evaluations per second and of seconds per evaluation.  The worker pool is started (and warmed
 with one evaluation per worker) before the clock starts; its start-up time is printed
 separately.  Default config: configs/calibrate_karlsruhe.yaml (eight drained TMD tests to
-eps_a = 20 %, 21 directions, d_eps = 2e-3), so one evaluation is eight simulations.
+eps_a = 20 %, 37 directions, the default adaptive increments), so one evaluation is eight
+simulations.
 """
 
 from __future__ import annotations

@@ -51,17 +51,26 @@ def test_completes_with_invariants(case):
 @pytest.mark.slow
 def test_user_asks_one_percent_increments():
     """d_eps = 1 % as the largest increment of adaptive control: the driver shrinks the
-    increments where the local error asks for it, and the curve agrees with a fine fixed-step
-    run (d_eps = 2.5e-4, whose own first-order error is 0.1 % of q, test_step_size_convergence)
-    within 1 % of the peak q and 0.002 in e (measured: 0.1 % and 2e-4)."""
-    big = run(numerics={"d_eps": 0.01, "step_control": "adaptive", "error_tol": 1e-2})
-    fine = run(numerics={"d_eps": 2.5e-4, "step_control": "fixed"})
-    assert big.status == fine.status == "completed"
-    b, f = big.data, fine.data
-    assert len(b) < len(f) / 2  # it did not just take the small increments everywhere
+    increments where the local error asks for it.  Against a fine fixed-step run (d_eps =
+    6.25e-5, the convergence study's reference increment; its own max error at the peak is
+    about 0.4 %), the error follows the tolerance as the study found for the default rule:
+    error_tol = 1e-2 gives 0.38 % RMS and 1.24 % max of the peak q (measured; the max sits at
+    the sharp peak at 0.2 % strain), error_tol = 3e-3 gives 0.18 % and 0.69 %.  Asserted: RMS
+    below 0.5 % and max below 1.5 % at 1e-2, max below 1 % at 3e-3, e within 1e-3."""
+    fine = run(numerics={"d_eps": 6.25e-5, "step_control": "fixed"})
+    assert fine.status == "completed"
+    f = fine.data
     qpk = f["q_kPa"].max()
-    assert np.max(np.abs(np.interp(b["eps_a"], f["eps_a"], f["q_kPa"]) - b["q_kPa"])) < 0.01 * qpk
-    assert np.max(np.abs(np.interp(b["eps_a"], f["eps_a"], f["e"]) - b["e"])) < 0.002
+    for tol, rms_max, q_max in ((1e-2, 0.005, 0.015), (3e-3, None, 0.01)):
+        big = run(numerics={"d_eps": 0.01, "step_control": "adaptive", "error_tol": tol})
+        assert big.status == "completed"
+        b = big.data
+        assert len(b) < len(f) / 4  # it did not just take small increments everywhere
+        dq = np.interp(b["eps_a"], f["eps_a"], f["q_kPa"]) - b["q_kPa"]
+        assert np.max(np.abs(dq)) < q_max * qpk
+        if rms_max is not None:
+            assert np.sqrt(np.mean(dq**2)) < rms_max * qpk
+        assert np.max(np.abs(np.interp(b["eps_a"], f["eps_a"], f["e"]) - b["e"])) < 1e-3
 
 
 @pytest.mark.slow
