@@ -8,7 +8,7 @@ title: "Hostun drained, dense and loose: anisotropy diagnostics"
 sand: hostun              # configs/sands/hostun.yaml (a20 = 0: no inherent fabric)
 numerics:
   rule: bazant_oh_37      # the paper's 37 contact directions
-  # d_eps: default 5e-4
+  # increments: adaptive (the defaults)
 tests:
   - name: hostun_dense_e060
     initial: {p_kPa: 100, e0: 0.60}
