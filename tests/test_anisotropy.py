@@ -19,7 +19,7 @@ from granlab import config as C
 from granlab.analysis import anisotropy as an
 from granlab.cli import app
 from granlab.driver.run import run_test
-from granlab.micromech import Material, Numerics
+from granlab.micromech import Material
 from granlab.micromech.directions import get_rule
 
 from .conftest import HOSTUN

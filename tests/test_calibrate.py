@@ -19,9 +19,7 @@ import yaml
 from typer.testing import CliRunner
 
 from granlab import config as C
-from granlab.calibrate import engine as E
 from granlab.calibrate import objective as OBJ
-from granlab.calibrate.executor import make_executor
 from granlab.calibrate.schema import load_calibration
 from granlab.calibrate.session import Interrupted, calibrate
 from granlab.cli import app

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from granlab.micromech import contact as C
 from granlab.micromech import Material
+from granlab.micromech import contact as C
 
 from .conftest import CAMBRIA, HOSTUN
 

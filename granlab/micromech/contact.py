@@ -79,25 +79,12 @@ class ContactFailure(RuntimeError):
     """The contact integration could not proceed (reason in the message)."""
 
 
-def normal_stiffness(p: ContactParams, fn):
-    """k_n = k_n0 (f_n / f_ref)^n_e with f_n floored at f_floor (NumPy, real arrays)."""
-    return _kn_array(p.packed(), np.asarray(fn, dtype=float))
-
-
 # ---------------------------------------------------------------- the equations
 @_jit
 def _kn(pp, fn):
     """k_n = k_n0 (f_n / f_ref)^n_e, f_n floored at f_floor."""
     f = fn if fn.real > pp[FFLOOR] else pp[FFLOOR] + 0.0 * fn
     return pp[KN0] * (f / pp[FREF]) ** pp[NE]
-
-
-@_jit
-def _kn_array(pp, fn):
-    out = np.empty_like(fn)
-    for i in range(fn.size):
-        out.flat[i] = _kn(pp, fn.flat[i])
-    return out
 
 
 @_jit
@@ -151,12 +138,19 @@ def _radius(pp, fn, fn0):
 
 
 @_jit
-def _secant(pp, fn_a, fn):
-    """Secant normal stiffness between fn_a and fn on the elastic law, and d(phi)."""
-    dphi = _phi(pp, fn) - _phi(pp, fn_a)
+def _secant_of(pp, fn_a, phi_a, kn_a, fn, phi_n):
+    """Secant normal stiffness between fn_a and fn on the elastic law, and d(phi), from
+    phi and k_n at fn_a and phi at fn (k_n(fn_a) where the two coincide)."""
+    dphi = phi_n - phi_a
     if abs(dphi.real) <= 1e-13 * pp[FREF] / pp[KN0]:
-        return _kn(pp, fn_a) + 0.0 * dphi, dphi
+        return kn_a + 0.0 * dphi, dphi
     return (fn - fn_a) / dphi, dphi
+
+
+@_jit
+def _secant(pp, fn_a, fn):
+    phi_a, kn_a = _normal_law(pp, fn_a)
+    return _secant_of(pp, fn_a, phi_a, kn_a, fn, _phi(pp, fn))
 
 
 @_jit
@@ -220,12 +214,7 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
     fn_a, f0_a = x[0], x[5]
     fn, a1, a2 = v[0], v[1], v[2]
     phi_n, kn = _normal_law(pp, fn)
-    # secant normal stiffness between fn_a and fn on the elastic law (as _secant)
-    dphi = phi_n - cx[0]
-    if abs(dphi.real) <= 1e-13 * pp[FREF] / pp[KN0]:
-        ksec = cx[1] * fn_a + 0.0 * dphi
-    else:
-        ksec = (fn - fn_a) / dphi
+    ksec, dphi = _secant_of(pp, fn_a, cx[0], cx[1] * fn_a, fn, phi_n)
     kr = pp[KRR] * ksec
     expo = cx[2]
     z1 = x[1] + kr * (d[1] - expo * x[1] / fn_a) - fn * a1

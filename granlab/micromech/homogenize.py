@@ -18,10 +18,9 @@ import os
 import warnings
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 import scipy.linalg as sla
-
-import numba as nb
 
 from .contact import ContactFailure, ContactParams, integrate_with_tangent
 
