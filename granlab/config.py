@@ -19,6 +19,7 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
+from .experiments import yaml_where
 from .micromech import directions as dirs
 from .micromech import fabric as fab
 
@@ -435,10 +436,8 @@ def _read_yaml(path: Path) -> Any:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or "invalid syntax"
-        raise ConfigError(f"{path}: not valid YAML{where}: {problem}") from None
+        raise ConfigError(f"{path}: not valid YAML{yaml_where(exc)}: {problem}") from None
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: (top level): expected a YAML mapping of keys (title, sand, fabric, numerics, tests), "
                           f"got {type(data).__name__}")

@@ -26,6 +26,7 @@ import numpy as np
 import yaml
 
 from .analysis.anisotropy import ContactSet
+from .experiments import yaml_where
 
 KIND = {"n_x": "-", "n_y": "-", "n_z": "-", "f_n": "force", "ft_x": "force", "ft_y": "force", "ft_z": "force",
         "l_x": "length", "l_y": "length", "l_z": "length", "id_1": "id", "id_2": "id"}
@@ -46,9 +47,7 @@ def load_mapping(path: str | Path) -> dict:
     except OSError as exc:
         raise ContactFileError(f"{path}: cannot read mapping file ({exc.strerror})") from None
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark else ""
-        raise ContactFileError(f"{path}: mapping is not valid YAML{where}") from None
+        raise ContactFileError(f"{path}: mapping is not valid YAML{yaml_where(exc)}") from None
     if not isinstance(data, dict):
         raise ContactFileError(f"{path}: mapping must be a YAML mapping with keys columns, units, flip_sign")
     bad = set(data) - {"columns", "units", "flip_sign"}

@@ -10,6 +10,12 @@ import numpy as np
 import pandas as pd
 import yaml
 
+
+def yaml_where(exc: yaml.YAMLError) -> str:
+    """' at line L, column C' of a YAML parse error ('' where the parser gives no mark)."""
+    mark = getattr(exc, "problem_mark", None)
+    return f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+
 QUANTITIES = {
     # name: kind of unit
     "eps_a": "strain", "eps_r": "strain", "eps_v": "strain", "eps_q": "strain",
@@ -87,9 +93,7 @@ def load_experiment(path: str | Path, columns: dict | None = None, units: dict |
         try:
             meta = yaml.safe_load(side.read_text()) or {}
         except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            where = f" at line {mark.line + 1}" if mark else ""
-            raise ExperimentError(f"{side}: sidecar is not valid YAML{where}") from None
+            raise ExperimentError(f"{side}: sidecar is not valid YAML{yaml_where(exc)}") from None
         if not isinstance(meta, dict):
             raise ExperimentError(f"{side}: sidecar must be a YAML mapping of test conditions")
     return pd.DataFrame(out), meta
