@@ -18,13 +18,17 @@ from ..micromech.homogenize import Control, IncrementFailure
 
 @dataclass(frozen=True)
 class Restriction:
+    """The six rows M d_sigma + N d_eps = b of one increment; ``stress_rows`` marks the rows
+    that restrict a stress (computed from M where not given)."""
+
     M: np.ndarray  # (6, 6)
     N: np.ndarray  # (6, 6)
-    b: np.ndarray  # (6,)
+    b: np.ndarray  # (6,) kPa on stress rows, strain on the others
+    stress_rows: np.ndarray | None = None
 
-    @property
-    def stress_rows(self) -> np.ndarray:
-        return np.any(self.M != 0, axis=1)
+    def __post_init__(self):
+        if self.stress_rows is None:
+            object.__setattr__(self, "stress_rows", np.any(self.M != 0, axis=1))
 
 
 class ControlFailure(RuntimeError):

@@ -8,31 +8,53 @@ the state and the reason, and the rows computed so far are kept.
 Every step has a budget, so no test runs away: it stops INCOMPLETE (status
 ``failed``, with its reason) when it has used ``numerics.max_increments``
 increments, when |eps_a| passes STRAIN_LIMIT, or when none of its ``until``
-targets has come closer over STALL_INCREMENTS increments and STALL_EPS_A of
-axial strain (a cyclic step without ``until.cycles``: over STALL_CYCLES cycles).
-None of these touches a run that reaches its end condition.
+targets has come closer over a number of increments and of axial strain, or of cycles
+(``targets.py``).  None of these touches a run that reaches its end condition.
+
+The step kinds (``steps.py``) say how each kind is driven; the loop here knows none of them.
 """
 
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from .. import config as C
 from ..micromech import IncrementFailure, Material, MaterialError, Numerics
 from ..micromech.voigt import eps_q_invariant, q_invariant
-from . import paths as P
-from .control import ControlFailure, solve_mixed
+from .control import ControlFailure, ControlInfo, solve_mixed
+from .steps import Context, StepKind, is_undrained, kind_of
+from .targets import Targets
 
 COMPLETED, LIQUEFIED, FAILED = "completed", "liquefied", "failed"
 
-
 STRAIN_LIMIT = 0.5  # |eps_a| beyond which a step stops (50 %; until targets are bounded by it in the schema)
-STALL_INCREMENTS = 500  # a step stops when no until target came closer over this many increments ...
-STALL_EPS_A = 0.2  # ... and this much axial strain (both: a slow start or a softening dip is not a stall)
-STALL_CYCLES = 50  # a cyclic step without until.cycles stops when no target came closer over this many cycles
+STRAIN_LIMIT_TOL = 1e-6  # ... passed by more than this
+# adaptive increments
+MIN_ADAPTIVE_FRACTION = 1e-4  # the smallest, relative to d_eps (d_p_kPa)
+ADAPTIVE_FIRST_FRACTION = 1e-2  # the first of a step, relative to d_eps (d_p_kPa)
+MAX_REJECTIONS = 12  # retries of one increment with a smaller size
+SAFETY = 0.9  # the next size aims at this fraction of error_tol (error ~ size^2: factor SAFETY (tol/err)^(1/2))
+MIN_SHRINK = 0.2  # a rejected increment shrinks by this factor at the most
+MAX_GROWTH = 2.0  # an accepted increment lets the next grow by this factor at the most
+PLATEAU_SHRINK = 0.125  # an error still above PLATEAU_ERROR of the first at this fraction of the first size ...
+PLATEAU_ERROR = 0.5  # ... is a plateau: no truncation error, a jump to another branch
+# fixed increments
+FIXED_GROWTH = 1.5  # after a cut-back, the increment grows back by this factor per increment
+# rollbacks (branch jumps, dead ends)
+MAX_ROLLBACKS = 100  # rollbacks per step
+ROLLBACK_DEPTH = 16  # committed increments kept to undo
+MAX_ROLLBACK_STREAK = 5  # rollbacks in a row without getting past the furthest increment: 1, 2, 4, 8, 16 undone
+ROLLBACK_SHRINK = 0.25  # a redone increment: this fraction of the undone one
+ROLLBACK_HOLD = 8  # increments after a rollback during which the increment stays below the undone one
+# events (until targets, cyclic reversals) landed by secant iterations on the increment size
+LANDING_ITERATIONS = 6
+LANDING_TOL = 1e-6  # landed within this fraction of max(|target|, 1)
+LANDING_MIN_FRACTION = 1e-6  # a landing increment is at least this fraction of the first try
+ROSE_TOL = 1e-9  # a rose snapshot is taken at |eps_a| >= its target - ROSE_TOL
 
 
 def _num(v: float, unit: str = "", fixed: str = ".2f") -> str:
@@ -57,33 +79,13 @@ def reason_class(reason: str) -> str:
 
 
 class TestFailure(RuntimeError):
+    """A test that cannot go on: the step, the state (quantities q) and the reason."""
+
     def __init__(self, step: int, kind: str, q: dict, reason: str):
         self.step, self.kind, self.q, self.reason = step, kind, q, reason
         super().__init__(
             f"step {step + 1} ({kind}) stopped at eps_a = {_num(q['eps_a'], fixed='.5f')}, p = "
             f"{_num(q['p_kPa'], ' kPa')}, q = {_num(q['q_kPa'], ' kPa')}, e = {_num(q['e'], fixed='.4f')}: {reason}")
-
-
-_UNIT = {"q_kPa": " kPa", "p_kPa": " kPa", "sigma_a_kPa": " kPa"}
-
-
-def _targets_text(until, best: dict) -> str:
-    """'until.q_kPa = 1e+04 kPa (closest 512.3 kPa)' for the targets of a step."""
-    if until is None:
-        return "no until"
-    parts = []
-    for k in ("eps_a", "eps_v", "q_kPa", "p_kPa", "eta", "sigma_a_kPa", "ru", "eps_a_da", "cycles"):
-        tv = getattr(until, k, None)
-        if tv is None:
-            continue
-        u = _UNIT.get(k, "")
-        s = f"until.{k} = {tv:.6g}{u}"
-        if k in best:
-            s += f" (closest {best[k]:.6g}{u})"
-        parts.append(s)
-    if getattr(until, "liquefaction", False):
-        parts.append("until.liquefaction")
-    return "; ".join(parts)
 
 
 @dataclass
@@ -107,6 +109,7 @@ class Result:
 
     @property
     def completed(self) -> bool:
+        """Whether the test reached its end (completed or liquefied)."""
         return self.status in (COMPLETED, LIQUEFIED)
 
     def column(self, name: str) -> np.ndarray:
@@ -115,6 +118,7 @@ class Result:
 
     @property
     def data(self):
+        """The rows as a pandas DataFrame."""
         df = self.__dict__.get("_df")
         if df is None:
             import pandas as pd
@@ -142,7 +146,9 @@ def build_material(cfg: C.Config, test: C.TestConfig) -> Material:
                                 **sand_kwargs(cfg.sand, cfg.effective_fabric))
 
 
-def quantities(sigma, eps, e, ctx: P.Context) -> dict:
+def quantities(sigma, eps, e, ctx: Context) -> dict:
+    """The quantities of a state (stress sigma [kPa], strain eps, void ratio e) along the test:
+    the CSV's columns and what the until targets and events are tested on."""
     p = (float(sigma[0]) + float(sigma[1]) + float(sigma[2])) / 3.0
     q = q_invariant(sigma)
     out = dict(eps_a=float(eps[0]), eps_r=float(0.5 * (eps[1] + eps[2])),
@@ -163,27 +169,6 @@ def quantities(sigma, eps, e, ctx: P.Context) -> dict:
     return out
 
 
-_CONTINUOUS = ("eps_a", "eps_v", "q_kPa", "p_kPa", "eta", "sigma_a_kPa", "ru")
-
-
-def _crossed(target, v0, v_old, v_new) -> bool:
-    side = np.sign(target - v0)
-    if side == 0:
-        return True
-    return np.sign(target - v_new) != side
-
-
-MIN_ADAPTIVE_FRACTION = 1e-4  # adaptive increments: the smallest, relative to d_eps (d_p_kPa)
-ADAPTIVE_FIRST_FRACTION = 1e-2  # adaptive increments: the first of a step, relative to d_eps (d_p_kPa)
-MAX_REJECTIONS = 12  # adaptive increments: retries of one increment with a smaller size
-PLATEAU_SHRINK = 0.125  # adaptive: an error still above half the first at this fraction of the first size is a plateau
-MAX_ROLLBACKS = 100  # rollbacks per step (branch jumps, dead ends)
-ROLLBACK_DEPTH = 16  # committed increments kept to undo
-MAX_ROLLBACK_STREAK = 5  # rollbacks in a row without getting past the furthest increment: 1, 2, 4, 8, 16 undone
-ROLLBACK_SHRINK = 0.25  # a redone increment: this fraction of the undone one
-ROLLBACK_HOLD = 8  # increments after a rollback during which the increment stays below the undone one
-
-
 def local_error(dsig, deps, D_start, p_kPa) -> float:
     """Local error estimate of one backward-Euler increment, relative to p.
 
@@ -193,16 +178,22 @@ def local_error(dsig, deps, D_start, p_kPa) -> float:
     return 0.5 * float(np.max(np.abs(dsig - D_start @ deps))) / max(abs(p_kPa), 1.0)
 
 
-class _StepDone(Exception):
-    pass
-
-
 class _Rollback(Exception):
     """The increment cannot be taken from the committed state: undo the last one."""
 
-    def __init__(self, failure: "TestFailure"):
+    def __init__(self, failure: TestFailure):
         super().__init__(str(failure))
         self.failure = failure
+
+
+class _Solution(NamedTuple):
+    """One solved increment: d_eps, sigma [kPa], the new state, its tangent D [kPa], solver info."""
+
+    deps: np.ndarray
+    sigma: np.ndarray
+    state: object
+    D: np.ndarray
+    info: ControlInfo
 
 
 @dataclass
@@ -214,20 +205,300 @@ class _Snapshot:
     ctx: dict
     n_rows: int
     n_snaps: int
+    n_rose: int
     h: float  # the size of the increment taken from this snapshot
     n_inc: int
 
 
-def _ctx_copy(ctx: P.Context) -> dict:
-    return dict(sigma=ctx.sigma.copy(), eps=ctx.eps.copy(), e=ctx.e, ramp_done=ctx.ramp_done,
-                cyc_sign=ctx.cyc_sign, reversals=ctx.reversals, cycle_eps_hist=list(ctx.cycle_eps_hist))
+class _TestRun:
+    """One test in progress: the material, the committed state and context, the rows."""
+
+    def __init__(self, cfg: C.Config, test: C.TestConfig, mat: Material, state, stats: dict):
+        self.cfg, self.num, self.test, self.mat, self.state, self.stats = cfg, cfg.numerics, test, mat, state, stats
+        sig0 = test.initial.stress()
+        self.ctx = Context(sigma=sig0.copy(), eps=np.zeros(6), e=test.initial.e0)
+        self.D = None
+        # the optional columns: only where a step of the test needs them
+        self.any_undrained = any(is_undrained(s) for s in test.steps)
+        self.any_cyclic = any(isinstance(s, C.CyclicTriaxialStep) for s in test.steps)
+        self.any_b = any(isinstance(s, C.TrueTriaxialStep) for s in test.steps)
+        self.rows: list[dict] = []
+        self.diag = test.diagnostics[0] if test.diagnostics else None
+        self.rose, self.n_rose, self.snaps = list(test.rose_at_eps_a), 0, []
+
+    def quantities(self, sol: _Solution | None = None) -> dict:
+        """The quantities of the committed state, or of the end of a solved increment."""
+        ctx = self.ctx
+        if sol is None:
+            return quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
+        return quantities(sol.sigma, ctx.eps + sol.deps, sol.state.e, ctx)
+
+    def record(self, step_i: int, iters: int, resid: float, q: dict) -> None:
+        """One row of the CSV for the committed state q (and the diagnostics asked for)."""
+        row = {"step": step_i + 1}
+        for k in ("eps_a", "eps_r", "eps_v", "eps_q", "sigma_1_kPa", "sigma_2_kPa", "sigma_3_kPa",
+                  "p_kPa", "q_kPa", "eta", "e"):
+            row[k] = q[k]
+        if self.any_undrained:
+            row["u_kPa"] = q.get("u_kPa", 0.0)
+        if self.any_b:
+            row["b"] = q["b"]
+        if self.any_cyclic:
+            row["cycle"] = q["cycle"]
+        row["iterations"] = iters
+        row["residual"] = resid
+        if self.diag is not None:
+            self._diagnostics(row, q)
+        self.rows.append(row)
+
+    def _diagnostics(self, row: dict, q: dict) -> None:
+        from ..analysis import anisotropy as an
+
+        row.update(an.model_diagnostics(self.mat, self.state, self.diag.K_c_alpha, self.diag.K_c_zeta))
+        while self.n_rose < len(self.rose) and abs(q["eps_a"]) >= self.rose[self.n_rose] - ROSE_TOL:
+            self.snaps.append(dict(eps_a=q["eps_a"], target=self.rose[self.n_rose],
+                                   **an.rose_data(self.mat, self.state)))
+            self.n_rose += 1
+
+    def run(self) -> tuple[str, str]:
+        """Run every step: (status, reason)."""
+        self.record(-1, 0, 0.0, self.quantities())
+        self.rows[0]["step"] = 0
+        test = self.test
+        try:
+            try:
+                _, _, self.D, _ = self.mat.update(self.state, np.zeros(6))
+            except (IncrementFailure, MaterialError) as exc:
+                raise TestFailure(0, test.steps[0].kind, self.quantities(),
+                                  f"the material cannot be evaluated at the initial state: {exc}") from None
+            for si, step in enumerate(test.steps):
+                if _StepRun(self, si, step).run() == LIQUEFIED:
+                    return LIQUEFIED, f"p fell below {self.num.liquefaction_p_kPa} kPa in step {si + 1}"
+        except TestFailure as exc:
+            return FAILED, str(exc)
+        except (MaterialError, IncrementFailure) as exc:
+            return FAILED, str(exc)
+        except (ArithmeticError, np.linalg.LinAlgError) as exc:
+            return FAILED, f"numerical failure ({type(exc).__name__}): {exc}"
+        return COMPLETED, ""
+
+
+_DONE = "done"  # the step has ended
+
+
+class _StepRun:
+    """One step in progress: its kind, targets, increment size and the increments to undo."""
+
+    def __init__(self, run: _TestRun, si: int, step):
+        self.t, self.si, self.step = run, si, step
+        num = run.num
+        self.kind: StepKind = kind_of(step, num)
+        self.h_nom = self.kind.nominal_increment()
+        self.adaptive = self.kind.adaptive()
+        self.h_min = MIN_ADAPTIVE_FRACTION * self.h_nom
+        # adaptive: the first increment of a step is small and grows (x MAX_GROWTH at most per
+        # increment) rather than starting at the largest and being rejected down
+        self.h = self.h_nom * ADAPTIVE_FIRST_FRACTION if self.adaptive else self.h_nom
+        self.err = 0.0
+        self.n_inc = 0
+        self.q_prev = None  # the quantities of the last committed increment, while still current
+        self.history: list[_Snapshot] = []  # the last committed increments of the step, to undo
+        self.rollbacks, self.streak, self.furthest = 0, 0, 0
+        self.h_hold, self.hold_left = np.inf, 0  # after a rollback: increments stay below h_hold
+
+    def fail(self, q: dict, reason: str) -> TestFailure:
+        """The failure of this step at the state q."""
+        return TestFailure(self.si, self.step.kind, q, reason)
+
+    def run(self) -> str:
+        """Increment until an end condition: _DONE or LIQUEFIED; raises TestFailure."""
+        t = self.t
+        self.kind.start(t.ctx)
+        self.targets = Targets(self.kind, t.quantities(), t.num.liquefaction_p_kPa, self.fail)
+        while True:
+            try:
+                end = self._increment()
+            except _Rollback as rb:
+                self._roll_back(rb)
+                continue
+            if end is not None:
+                return end
+
+    def _check_budget(self) -> None:
+        num, ctx = self.t.num, self.t.ctx
+        if self.n_inc >= num.max_increments:
+            raise self.fail(self.t.quantities(), f"used its budget of {num.max_increments} increments "
+                            f"(numerics.max_increments) before an end condition was met ({self.targets.text()})")
+        if abs(ctx.eps[0]) > STRAIN_LIMIT + STRAIN_LIMIT_TOL:
+            raise self.fail(self.t.quantities(), f"|eps_a| passed the strain limit of {STRAIN_LIMIT:g} "
+                            f"({100 * STRAIN_LIMIT:g} %) before an end condition was met ({self.targets.text()})")
+
+    def _increment(self) -> str | None:
+        """Take one increment and commit it: _DONE or LIQUEFIED where it ends the step."""
+        t = self.t
+        self._check_budget()
+        q_old = self.q_prev if self.q_prev is not None else t.quantities()
+        h_try = min(self.h, self.h_hold) if self.hold_left > 0 else self.h
+        h_try, last = self.kind.clip(h_try, t.ctx, q_old)
+        sol, h_try, last, cut = self._solve(q_old, h_try, last)
+        q_new = t.quantities(sol)
+        events = self.targets.crossed(q_old, q_new)
+        rev = self.kind.reversal(q_new, t.ctx)
+        if rev is not None:
+            events.append(rev)
+        event = events[0] if events else None
+        if event is not None:
+            sol, h_try, q_new = self._land(event, q_old, sol, q_new, h_try)
+        self._commit(sol, h_try, q_new)
+        self._next_size(h_try, cut)
+        if q_new["p_kPa"] < t.num.liquefaction_p_kPa:
+            return self._liquefied(q_new)
+        if last:
+            return _DONE
+        return self._after(event, q_new)
+
+    def _solve(self, q_old: dict, h_try: float, last: bool):
+        """The increment from the committed state, cut back where it fails and, adaptive, made
+        smaller until its error estimate passes: (solution, size, last, cut-backs)."""
+        t, num = self.t, self.t.num
+        cut = rejected = 0
+        while True:
+            try:
+                r = self.kind.restriction(t.ctx, h_try)
+                sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, r, t.D, tol=num.control_tol))
+            except ControlFailure as exc:
+                if exc.final:  # a model limit at the committed state: no cut-back passes it
+                    raise self.fail(q_old, exc.reason) from None
+                cut += 1
+                t.stats["cutbacks"] += 1
+                if cut > num.max_cutbacks:
+                    raise _Rollback(self.fail(q_old, f"{exc.reason} after {num.max_cutbacks} "
+                                              f"cut-backs (increment {h_try:.3g})")) from None
+                h_try *= 0.5
+                last = False
+                continue
+            if not self.adaptive:
+                return sol, h_try, last, cut
+            err = self.err = local_error(sol.sigma - t.ctx.sigma, sol.deps, t.D, q_old["p_kPa"])
+            if err <= num.error_tol:
+                return sol, h_try, last, cut
+            if rejected == 0:
+                err_first, h_first = err, h_try
+            # an error that does not shrink with the increment is no truncation error: the
+            # solution found is not the continuation of the committed state (a jump to another
+            # branch of a softening increment), or the committed state itself was reached by
+            # such a jump: the last increment is undone and redone smaller
+            if h_try <= PLATEAU_SHRINK * h_first and err >= PLATEAU_ERROR * err_first:
+                raise _Rollback(self.fail(q_old, f"the local error stays at {err:.2e} of p however small the "
+                                          f"increment (down to {h_try:.3g}): no continuous solution from this state"))
+            if h_try <= self.h_min or rejected >= MAX_REJECTIONS:
+                return sol, h_try, last, cut
+            rejected += 1
+            t.stats["rejected"] += 1
+            h_try = max(self.h_min, h_try * max(MIN_SHRINK, SAFETY * (num.error_tol / err) ** 0.5))
+            last = False
+
+    def _land(self, event, q_old: dict, sol: _Solution, q_new: dict, h_try: float):
+        """Land the increment on the event's target by secant iterations on its size:
+        (solution, size, quantities) of the best increment found."""
+        t = self.t
+        _, key, tv = event
+        h_a, v_a = 0.0, q_old[key]
+        h_b, v_b = h_try, q_new[key]
+        h_max = h_try
+        for _ in range(LANDING_ITERATIONS):
+            if abs(v_b - tv) <= LANDING_TOL * max(abs(tv), 1.0) or v_b == v_a:
+                break
+            h_c = h_a + (tv - v_a) * (h_b - h_a) / (v_b - v_a)
+            h_c = float(np.clip(h_c, LANDING_MIN_FRACTION * h_max, h_max))
+            try:
+                r = self.kind.restriction(t.ctx, h_c)
+                sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, r, t.D, tol=t.num.control_tol))
+            except ControlFailure:
+                break  # keep the best increment found so far
+            q_new = t.quantities(sol)
+            v_c = q_new[key]
+            h_try = h_c
+            if (v_c - tv) * (v_b - tv) > 0:
+                h_b, v_b = h_c, v_c
+            else:
+                h_a, v_a, h_b, v_b = h_b, v_b, h_c, v_c
+        return sol, h_try, q_new
+
+    def _commit(self, sol: _Solution, h: float, q_new: dict) -> None:
+        t, ctx = self.t, self.t.ctx
+        self.history.append(_Snapshot(t.state, t.D, ctx.saved(), len(t.rows), len(t.snaps), t.n_rose, h,
+                                      self.n_inc))
+        if len(self.history) > ROLLBACK_DEPTH:
+            self.history.pop(0)
+        self.hold_left = max(0, self.hold_left - 1)
+        t.state, t.D = sol.state, sol.D
+        ctx.sigma, ctx.eps, ctx.e = sol.sigma.copy(), ctx.eps + sol.deps, sol.state.e
+        self.kind.committed(ctx, h)
+        self.n_inc += 1
+        t.stats["increments"] += 1
+        self.q_prev = q_new  # the committed state is the one q_new was computed for
+        t.record(self.si, sol.info.inner, sol.info.residual, q_new)
+
+    def _next_size(self, h_try: float, cut: int) -> None:
+        if self.adaptive:
+            # the error of backward Euler grows with the square of the increment
+            err, tol = self.err, self.t.num.error_tol
+            grow = MAX_GROWTH if err <= 0.0 else min(MAX_GROWTH, SAFETY * (tol / err) ** 0.5)
+            self.h = float(np.clip(h_try * grow, self.h_min, self.h_nom))
+        else:
+            self.h = min(self.h_nom, self.h * FIXED_GROWTH) if cut == 0 else h_try
+
+    def _liquefied(self, q_now: dict) -> str:
+        p_liq = self.t.num.liquefaction_p_kPa
+        if not self.kind.undrained:
+            raise self.fail(q_now, f"p fell below numerics.liquefaction_p_kPa = {p_liq:g} kPa in a drained step: "
+                            f"the sample is unloaded to zero effective stress (not liquefaction, which needs an "
+                            f"undrained step) before an end condition was met ({self.targets.text()})")
+        return LIQUEFIED
+
+    def _after(self, event, q_now: dict) -> str | None:
+        """The committed increment's event (a reversal, or a target reached), the counted targets
+        and the progress toward the others: _DONE where the step has ended."""
+        ctx = self.t.ctx
+        if event is not None:
+            if event[0] == "reverse":
+                self.kind.reverse(ctx, q_now["eps_a"])
+                self.q_prev = None  # the cycle counters change
+            else:
+                return _DONE
+        if self.targets.reached(q_now, ctx.reversals):
+            return _DONE
+        self.targets.watch_progress(q_now, ctx.reversals, self.n_inc, float(ctx.eps[0]))
+        return None
+
+    def _roll_back(self, rb: _Rollback) -> None:
+        """Undo the last committed increment(s) and take them again in smaller ones; a failure met
+        again before the furthest increment was passed undoes twice as many."""
+        if not self.history or self.rollbacks >= MAX_ROLLBACKS or self.streak >= MAX_ROLLBACK_STREAK:
+            raise rb.failure from None
+        if self.n_inc > self.furthest:
+            self.furthest, self.streak = self.n_inc, 0
+        for _ in range(min(2 ** self.streak, len(self.history))):
+            snap = self.history.pop()
+        self.streak += 1
+        self.rollbacks += 1
+        t = self.t
+        t.stats["rollbacks"] += 1
+        t.state, t.D, self.n_inc = snap.state, snap.D, snap.n_inc
+        t.ctx.restore(snap.ctx)
+        del t.rows[snap.n_rows:]
+        del t.snaps[snap.n_snaps:]
+        t.n_rose = snap.n_rose
+        self.q_prev = None
+        self.h = self.h_hold = max(self.h_min, ROLLBACK_SHRINK * snap.h)
+        self.hold_left = ROLLBACK_HOLD
 
 
 def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None) -> Result:
     """Run one test of a config.  Never raises for a simulation problem: the
     Result says how the test ended."""
     t0 = time.perf_counter()
-    num = cfg.numerics
     sig0 = test.initial.stress()
     stats = dict(increments=0, cutbacks=0, rejected=0, rollbacks=0)
     try:
@@ -237,308 +508,9 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
         return Result(test.name, [], FAILED,
                       f"initial state (p = {_num(float(np.mean(sig0[:3])), ' kPa')}, e0 = {test.initial.e0:g}): "
                       f"{exc}", time.perf_counter() - t0, meta=stats, columns=("step", "eps_a", "p_kPa", "q_kPa", "e"))
-    ctx = P.Context(sigma=sig0.copy(), eps=np.zeros(6), e=test.initial.e0)
-    any_undrained = any(P.is_undrained(s) for s in test.steps)
-    any_cyclic = any(isinstance(s, C.CyclicTriaxialStep) for s in test.steps)
-    any_b = any(isinstance(s, C.TrueTriaxialStep) for s in test.steps)
-    rows: list[dict] = []
-
-    diag = test.diagnostics[0] if test.diagnostics else None
-    rose, snaps = list(test.rose_at_eps_a), []
-    if diag is not None:
-        from ..analysis import anisotropy as _an
-
-    def record(step_i, iters, resid, q):
-        row = {"step": step_i + 1}
-        for k in ("eps_a", "eps_r", "eps_v", "eps_q", "sigma_1_kPa", "sigma_2_kPa", "sigma_3_kPa",
-                  "p_kPa", "q_kPa", "eta", "e"):
-            row[k] = q[k]
-        if any_undrained:
-            row["u_kPa"] = q.get("u_kPa", 0.0)
-        if any_b:
-            row["b"] = q["b"]
-        if any_cyclic:
-            row["cycle"] = q["cycle"]
-        row["iterations"] = iters
-        row["residual"] = resid
-        if diag is not None:
-            row.update(_an.model_diagnostics(mat, state, diag.K_c_alpha, diag.K_c_zeta))
-            while rose and abs(q["eps_a"]) >= rose[0] - 1e-9:
-                snaps.append(dict(eps_a=q["eps_a"], target=rose.pop(0), **_an.rose_data(mat, state)))
-        rows.append(row)
-
-    record(-1, 0, 0.0, quantities(ctx.sigma, ctx.eps, ctx.e, ctx))
-    rows[0]["step"] = 0
-    status, reason = COMPLETED, ""
-    try:
-        try:
-            _, _, D, _ = mat.update(state, np.zeros(6))
-        except (IncrementFailure, MaterialError) as exc:
-            raise TestFailure(0, test.steps[0].kind, quantities(ctx.sigma, ctx.eps, ctx.e, ctx),
-                              f"the material cannot be evaluated at the initial state: {exc}") from None
-        for si, step in enumerate(test.steps):
-            kind = step.kind
-            ctx.step_sigma0 = ctx.sigma.copy()
-            ctx.step_eps0 = ctx.eps.copy()
-            ctx.ramp_done = 0.0
-            if P.is_undrained(step) and ctx.sr0 is None:
-                ctx.sr0 = float(0.5 * (ctx.sigma[1] + ctx.sigma[2]))
-            if isinstance(step, C.CyclicTriaxialStep):
-                ctx.cyc_sign, ctx.reversals = 1.0, 0
-                ctx.cycle_eps_hist = [float(ctx.eps[0])]
-            q_start = quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
-            until = getattr(step, "until", None)
-            if until is not None:
-                for k in _CONTINUOUS:
-                    tv = getattr(until, k)
-                    if tv is not None and k in q_start and tv == q_start[k]:
-                        raise TestFailure(si, kind, {**q_start}, f"until.{k} = {tv} is met at the step start")
-                for k, msg in C.wrong_side(step, q_start, ("eps_a", "eps_v") if isinstance(step, C.OedometricStep)
-                                           else ("eps_a",)):
-                    raise TestFailure(si, kind, {**q_start}, f"until.{msg}")
-            # targets watched for progress (the budget's stall check); cyclic steps move back and forth
-            watch = [] if until is None or isinstance(step, C.CyclicTriaxialStep) else \
-                [k for k in _CONTINUOUS if getattr(until, k) is not None and k in q_start]
-            best = {k: q_start[k] for k in watch}  # the closest value to each target so far
-            best_d = {k: abs(getattr(until, k) - q_start[k]) for k in watch}
-            tol_d = {k: 1e-3 * max(best_d[k], 1e-12) for k in watch}
-            progress_inc, progress_eps = 0, float(ctx.eps[0])
-            # cyclic steps without a number of cycles: distances to the targets, cycle by cycle
-            cyc_d: dict = {}
-            if isinstance(step, C.CyclicTriaxialStep) and until.cycles is None:
-                cyc_d = {k: abs(getattr(until, k) - q_start[k]) for k in _CONTINUOUS
-                         if getattr(until, k) is not None and k in q_start}
-                if until.eps_a_da is not None:
-                    cyc_d["eps_a_da"] = until.eps_a_da
-                if until.liquefaction:
-                    cyc_d["liquefaction"] = q_start["p_kPa"] - num.liquefaction_p_kPa
-            cyc_tol = {k: 1e-3 * max(v, 1e-12) for k, v in cyc_d.items()}
-            best.update({k: q_start[k] for k in cyc_d if k in q_start})
-            cyc_progress = 0  # the cycle in which a target last came closer
-            h_nom = P.nominal_increment(step, num)
-            adaptive = num.step_control == "adaptive" and P.drive_kind(step) != P.RAMP
-            h_min = MIN_ADAPTIVE_FRACTION * h_nom
-            # adaptive: the first increment of a step is small and grows (x2 at most per
-            # increment) rather than starting at the largest and being rejected down
-            h = h_nom * ADAPTIVE_FIRST_FRACTION if adaptive else h_nom
-            err = 0.0
-            n_inc = 0
-            q_prev = None  # the quantities of the last committed increment, while still current
-            history: list[_Snapshot] = []  # the last committed increments of the step, to undo
-            rollbacks, streak, furthest = 0, 0, 0
-            h_hold, hold_left = np.inf, 0  # after a rollback: increments stay below h_hold
-            while True:
-                try:
-                    if n_inc >= num.max_increments:
-                        raise TestFailure(si, kind, quantities(ctx.sigma, ctx.eps, ctx.e, ctx),
-                                          f"used its budget of {num.max_increments} increments "
-                                          f"(numerics.max_increments) before an end condition was met "
-                                          f"({_targets_text(until, best)})")
-                    if abs(ctx.eps[0]) > STRAIN_LIMIT + 1e-6:
-                        raise TestFailure(si, kind, quantities(ctx.sigma, ctx.eps, ctx.e, ctx),
-                                          f"|eps_a| passed the strain limit of {STRAIN_LIMIT:g} "
-                                          f"({100 * STRAIN_LIMIT:g} %) before an end condition was met "
-                                          f"({_targets_text(until, best)})")
-                    q_old = q_prev if q_prev is not None else quantities(ctx.sigma, ctx.eps, ctx.e, ctx)
-                    # the part of the step still to go, for targets reached exactly by size
-                    h_try = min(h, h_hold) if hold_left > 0 else h
-                    last = False
-                    if P.drive_kind(step) == P.STRESS:
-                        rem = abs(step.p_kPa - q_old["p_kPa"])
-                        if rem <= h_try * (1 + 1e-9):
-                            h_try, last = rem, True
-                    elif P.drive_kind(step) == P.RAMP:
-                        rem = 1.0 - ctx.ramp_done
-                        if rem <= h_try * (1 + 1e-9):
-                            h_try, last = rem, True
-                    elif until is not None and until.eps_a is not None and not isinstance(step, C.CyclicTriaxialStep):
-                        rem = abs(until.eps_a - q_old["eps_a"])
-                        if rem <= h_try * (1 + 1e-9):
-                            h_try = rem
-                    cut = 0
-                    rejected = 0
-                    while True:
-                        try:
-                            r = P.restriction(step, ctx, h_try)
-                            deps, sig, new, Dn, cinfo = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
-                        except ControlFailure as exc:
-                            if exc.final:  # a model limit at the committed state: no cut-back passes it
-                                raise TestFailure(si, kind, q_old, exc.reason) from None
-                            cut += 1
-                            stats["cutbacks"] += 1
-                            if cut > num.max_cutbacks:
-                                raise _Rollback(TestFailure(si, kind, q_old, f"{exc.reason} after {num.max_cutbacks} "
-                                                            f"cut-backs (increment {h_try:.3g})")) from None
-                            h_try *= 0.5
-                            last = False
-                            continue
-                        if not adaptive:
-                            break
-                        err = local_error(sig - ctx.sigma, deps, D, q_old["p_kPa"])
-                        if err <= num.error_tol:
-                            break
-                        if rejected == 0:
-                            err_first, h_first = err, h_try
-                        # an error that does not shrink with the increment is no truncation error:
-                        # the solution found is not the continuation of the committed state (a jump
-                        # to another branch of a softening increment), or the committed state itself
-                        # was reached by such a jump: the last increment is undone and redone smaller
-                        if h_try <= PLATEAU_SHRINK * h_first and err >= 0.5 * err_first:
-                            raise _Rollback(TestFailure(
-                                si, kind, q_old, f"the local error stays at {err:.2e} of p however small the "
-                                f"increment (down to {h_try:.3g}): no continuous solution from this state"))
-                        if h_try <= h_min or rejected >= MAX_REJECTIONS:
-                            break
-                        rejected += 1
-                        stats["rejected"] += 1
-                        h_try = max(h_min, h_try * max(0.2, 0.9 * (num.error_tol / err) ** 0.5))
-                        last = False
-                    q_new = quantities(sig, ctx.eps + deps, new.e, ctx)
-                    # events: end conditions and cyclic reversals, landed by interpolation
-                    events = []
-                    if until is not None:
-                        for k in _CONTINUOUS:
-                            tv = getattr(until, k)
-                            if tv is not None and k in q_new and _crossed(tv, q_start[k], q_old[k], q_new[k]):
-                                events.append(("until", k, tv))
-                    if isinstance(step, C.CyclicTriaxialStep):
-                        key, amp = (("q_kPa", step.amplitude_q_kPa) if step.control == "stress"
-                                    else ("eps_a", step.amplitude_eps_a))
-                        tv = ctx.cyc_sign * amp
-                        if (q_new[key] - tv) * ctx.cyc_sign >= 0:
-                            events.append(("reverse", key, tv))
-                    landed = False
-                    if events:
-                        ev, key, tv = events[0]
-                        # land on the target by secant iterations on the increment size
-                        h_a, v_a = 0.0, q_old[key]
-                        h_b, v_b = h_try, q_new[key]
-                        h_max = h_try
-                        for _land in range(6):
-                            if abs(v_b - tv) <= 1e-6 * max(abs(tv), 1.0) or v_b == v_a:
-                                break
-                            h_c = h_a + (tv - v_a) * (h_b - h_a) / (v_b - v_a)
-                            h_c = float(np.clip(h_c, 1e-6 * h_max, h_max))
-                            try:
-                                r = P.restriction(step, ctx, h_c)
-                                sol = solve_mixed(mat, state, ctx.sigma, r, D, tol=num.control_tol)
-                            except ControlFailure:
-                                break  # keep the best increment found so far
-                            deps, sig, new, Dn, cinfo = sol
-                            q_new = quantities(sig, ctx.eps + deps, new.e, ctx)
-                            v_c = q_new[key]
-                            h_try = h_c
-                            if (v_c - tv) * (v_b - tv) > 0:
-                                h_b, v_b = h_c, v_c
-                            else:
-                                h_a, v_a, h_b, v_b = h_b, v_b, h_c, v_c
-                        landed = True
-                    # commit
-                    history.append(_Snapshot(state, D, _ctx_copy(ctx), len(rows), len(snaps), h_try, n_inc))
-                    if len(history) > ROLLBACK_DEPTH:
-                        history.pop(0)
-                    hold_left = max(0, hold_left - 1)
-                    state, D = new, Dn
-                    ctx.sigma, ctx.eps, ctx.e = sig.copy(), ctx.eps + deps, new.e
-                    if P.drive_kind(step) == P.RAMP:
-                        ctx.ramp_done += h_try
-                    n_inc += 1
-                    stats["increments"] += 1
-                    q_now = q_new  # the committed state is the one q_new was computed for
-                    q_prev = q_now
-                    record(si, cinfo.inner, cinfo.residual, q_now)
-                    if adaptive:
-                        # the error of backward Euler grows with the square of the increment
-                        grow = 2.0 if err <= 0.0 else min(2.0, 0.9 * (num.error_tol / err) ** 0.5)
-                        h = float(np.clip(h_try * grow, h_min, h_nom))
-                    else:
-                        h = min(h_nom, h * 1.5) if cut == 0 else h_try
-                    if q_now["p_kPa"] < num.liquefaction_p_kPa:
-                        if not P.is_undrained(step):
-                            raise TestFailure(si, kind, q_now, f"p fell below numerics.liquefaction_p_kPa = "
-                                              f"{num.liquefaction_p_kPa:g} kPa in a drained step: the sample is "
-                                              f"unloaded to zero effective stress (not liquefaction, which needs an "
-                                              f"undrained step) before an end condition was met "
-                                              f"({_targets_text(until, best)})")
-                        status, reason = LIQUEFIED, f"p fell below {num.liquefaction_p_kPa} kPa in step {si + 1}"
-                        raise _StepDone
-                    if last:
-                        break
-                    done = False
-                    if landed:
-                        ev, key, tv = events[0]
-                        if ev == "reverse":
-                            ctx.reversals += 1
-                            q_prev = None  # the cycle counters change
-                            ctx.cyc_sign *= -1.0
-                            ctx.cycle_eps_hist.append(q_now["eps_a"])
-                        else:
-                            done = True
-                    if until is not None:
-                        if until.cycles is not None and ctx.reversals // 2 >= until.cycles:
-                            done = True
-                        if until.eps_a_da is not None and q_now["eps_a_da"] >= until.eps_a_da:
-                            done = True
-                    if done:
-                        break
-                    if cyc_d:
-                        for k in cyc_d:
-                            d = (until.eps_a_da - q_now["eps_a_da"] if k == "eps_a_da" else
-                                 q_now["p_kPa"] - num.liquefaction_p_kPa if k == "liquefaction" else
-                                 abs(getattr(until, k) - q_now[k]))
-                            if d < cyc_d[k] - cyc_tol[k]:
-                                cyc_d[k], cyc_progress = d, ctx.reversals // 2
-                                if k in best:
-                                    best[k] = q_now[k]
-                        if ctx.reversals // 2 - cyc_progress >= STALL_CYCLES:
-                            raise TestFailure(si, kind, q_now, f"its target stays out of reach: no progress toward "
-                                              f"it over the last {STALL_CYCLES} cycles ({ctx.reversals // 2} cycles "
-                                              f"done; {_targets_text(until, best)})")
-                    if watch:
-                        moved = False
-                        for k in watch:
-                            d = abs(getattr(until, k) - q_now[k])
-                            if d < best_d[k] - tol_d[k]:
-                                best_d[k], best[k], moved = d, q_now[k], True
-                        if moved:
-                            progress_inc, progress_eps = n_inc, float(ctx.eps[0])
-                        elif n_inc - progress_inc >= STALL_INCREMENTS and \
-                                abs(ctx.eps[0] - progress_eps) >= STALL_EPS_A:
-                            raise TestFailure(si, kind, q_now, f"its target stays out of reach: no progress toward it "
-                                              f"over the last {n_inc - progress_inc} increments and "
-                                              f"{abs(ctx.eps[0] - progress_eps):.3g} of axial strain "
-                                              f"({_targets_text(until, best)})")
-                except _Rollback as rb:
-                    if not history or rollbacks >= MAX_ROLLBACKS or streak >= MAX_ROLLBACK_STREAK:
-                        raise rb.failure from None
-                    # undo the last committed increment(s) and take them again in smaller ones;
-                    # a failure met again before the furthest increment was passed undoes twice
-                    # as many
-                    if n_inc > furthest:
-                        furthest, streak = n_inc, 0
-                    for _ in range(min(2 ** streak, len(history))):
-                        snap = history.pop()
-                    streak += 1
-                    rollbacks += 1
-                    stats["rollbacks"] += 1
-                    state, D, n_inc = snap.state, snap.D, snap.n_inc
-                    for k, v in snap.ctx.items():
-                        setattr(ctx, k, v)
-                    del rows[snap.n_rows:]
-                    del snaps[snap.n_snaps:]
-                    q_prev = None
-                    h = h_hold = max(h_min, ROLLBACK_SHRINK * snap.h)
-                    hold_left = ROLLBACK_HOLD
-    except _StepDone:
-        pass
-    except TestFailure as exc:
-        status, reason = FAILED, str(exc)
-    except (MaterialError, IncrementFailure) as exc:
-        status, reason = FAILED, str(exc)
-    except (ArithmeticError, np.linalg.LinAlgError) as exc:
-        status, reason = FAILED, f"numerical failure ({type(exc).__name__}): {exc}"
-    run_time = time.perf_counter() - t0
-    return Result(test.name, rows, status, reason, run_time, meta=stats, snapshots=snaps)
+    run = _TestRun(cfg, test, mat, state, stats)
+    status, reason = run.run()
+    return Result(test.name, run.rows, status, reason, time.perf_counter() - t0, meta=stats, snapshots=run.snaps)
 
 
 def preflight(cfg: C.Config) -> list[tuple[int, str]]:

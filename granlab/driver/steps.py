@@ -1,0 +1,328 @@
+"""The step kinds: how each kind of loading step is driven, one increment at a time.
+
+Each kind of the schema (``config.IsotropicStep``, ``config.TriaxialStep``, ...) has one class
+here that owns its behaviour: its nominal increment, its mixed-control restriction
+``M d_sigma + N d_eps = b`` for an increment of size h, the part of the step still to go
+(so that a target is reached exactly by size), what a committed increment changes in the
+context, and its events (the reversals of a cyclic step).  The driver (``run.py``) knows
+none of the kinds: a new kind is a schema class, one class here, and a test.
+
+Test frame: axis 1 is the axial direction; sigma_1/2/3 below are the normal stresses on
+axes 1/2/3 (the principal stresses of the element tests here).  Compression positive;
+strains are totals from the start of the test; stresses in kPa.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import config as C
+from .control import Restriction
+
+STRAIN, STRESS, RAMP = "strain", "stress", "ramp"  # what the increment size h measures
+SIZE_TOL = 1e-9  # a remaining part of a step within this fraction of the increment is taken whole
+DRIFT_TOL = 1e-9  # stress drifts below this fraction of p are left alone (round-off, far below control_tol)
+
+
+@dataclass
+class Context:
+    """What the restrictions of the current step depend on."""
+
+    sigma: np.ndarray  # kPa
+    eps: np.ndarray
+    e: float
+    step_sigma0: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    step_eps0: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    ramp_done: float = 0.0  # general steps: fraction of the ramp applied
+    cyc_sign: float = 1.0
+    reversals: int = 0
+    sr0: float | None = None  # effective lateral stress when undrained shearing began
+    cycle_eps_hist: list = field(default_factory=list)
+
+    def mean_stress(self) -> float:
+        """p [kPa] of the committed state."""
+        s = self.sigma
+        return (float(s[0]) + float(s[1]) + float(s[2])) / 3.0
+
+    def saved(self) -> dict:
+        """The fields a committed increment changes, copied (to undo it)."""
+        return dict(sigma=self.sigma.copy(), eps=self.eps.copy(), e=self.e, ramp_done=self.ramp_done,
+                    cyc_sign=self.cyc_sign, reversals=self.reversals, cycle_eps_hist=list(self.cycle_eps_hist))
+
+    def restore(self, saved: dict) -> None:
+        """Back to a state of :meth:`saved`."""
+        for k, v in saved.items():
+            setattr(self, k, v)
+
+
+def is_undrained(step) -> bool:
+    """True for a step that keeps the volume constant (undrained)."""
+    return getattr(step, "drainage", "drained") == "undrained"
+
+
+class _Drift:
+    """The correction of stress drifts back to their targets, or 0 where a drift is round-off:
+    at a critical state the tangent has (near) zero stiffness in shear, and asking the increment
+    to correct a drift of 1e-10 kPa there asks for strains of percents in the undetermined
+    directions."""
+
+    def __init__(self, ctx: Context):
+        self.scale = DRIFT_TOL * max(abs(ctx.mean_stress()), 1.0)
+
+    def __call__(self, x: float) -> float:
+        return x if abs(x) > self.scale else 0.0
+
+    def shear(self, ctx: Context, b: np.ndarray) -> None:
+        """b[3:] = the corrections of the shear stresses back to zero."""
+        for i in (3, 4, 5):
+            b[i] = self(-float(ctx.sigma[i]))
+
+
+class StepKind:
+    """The behaviour of one kind of step; subclasses name their schema class in ``schema``.
+
+    The restriction's matrices M and N of most kinds do not change within a step: they are
+    built once (``_matrices``) and only b is written per increment."""
+
+    schema: type = None  # the config class this kind drives
+    drive = STRAIN
+    wrong_side_keys: tuple = ("eps_a",)  # targets checked against the step start (config.wrong_side)
+    cyclic = False
+
+    def __init__(self, step, num: C.NumericsConfig):
+        self.step, self.num = step, num
+        self.until = getattr(step, "until", None)
+        self.undrained = is_undrained(step)
+        self.M, self.N = np.zeros((6, 6)), np.zeros((6, 6))
+        self._matrices(self.M, self.N)
+        self.stress_rows = np.any(self.M != 0, axis=1)
+
+    # -------------------------------------------------------------- sizes
+    def nominal_increment(self) -> float:
+        """The largest increment (the fixed one with step_control: fixed)."""
+        return self.num.d_eps
+
+    def adaptive(self) -> bool:
+        """Whether the increment size follows the local error estimate."""
+        return self.num.step_control == "adaptive"
+
+    def clip(self, h: float, ctx: Context, q_old: dict) -> tuple[float, bool]:
+        """(h, last): the increment cut to what is left of the step, where the step ends by
+        size; last when this increment ends the step."""
+        until = self.until
+        if until is not None and until.eps_a is not None:
+            rem = abs(until.eps_a - q_old["eps_a"])
+            if rem <= h * (1 + SIZE_TOL):
+                return rem, False  # the until event lands it
+        return h, False
+
+    # -------------------------------------------------------- the restriction
+    def _matrices(self, M: np.ndarray, N: np.ndarray) -> None:
+        """The constant rows of M and N (shear stresses held at zero)."""
+        for i in (3, 4, 5):
+            M[i, i] = 1.0
+
+    def restriction(self, ctx: Context, h: float) -> Restriction:
+        """The restriction of one increment of size h from the committed state ctx."""
+        b = np.zeros(6)
+        drift = _Drift(ctx)
+        self._rhs(ctx, h, b, drift)
+        return Restriction(self.M, self.N, b, self.stress_rows)
+
+    def _rhs(self, ctx: Context, h: float, b: np.ndarray, drift: _Drift) -> None:
+        raise NotImplementedError
+
+    # ------------------------------------------------------- the step's life
+    def start(self, ctx: Context) -> None:
+        """Set up the context at the start of the step."""
+        ctx.step_sigma0 = ctx.sigma.copy()
+        ctx.step_eps0 = ctx.eps.copy()
+        ctx.ramp_done = 0.0
+        if self.undrained and ctx.sr0 is None:
+            ctx.sr0 = float(0.5 * (ctx.sigma[1] + ctx.sigma[2]))
+
+    def committed(self, ctx: Context, h: float) -> None:
+        """What a committed increment of size h changes besides the state."""
+
+    def reversal(self, q_new: dict, ctx: Context):
+        """('reverse', key, target) where the increment passed a reversal point, else None."""
+        return None
+
+
+def _axial_lateral(kind: StepKind, M: np.ndarray, N: np.ndarray, lateral: str) -> None:
+    """Axial strain driven; laterally undrained (eps_v = 0 and sigma_2 = sigma_3), at constant p
+    or at constant sigma_2 and sigma_3."""
+    N[0, 0] = 1.0
+    if kind.undrained:
+        N[1, :3] = 1.0
+        M[2, 1], M[2, 2] = 1.0, -1.0
+    elif lateral == "p":
+        M[1, :3] = 1.0 / 3.0
+        M[2, 1], M[2, 2] = 1.0, -1.0
+    else:
+        M[1, 1] = M[2, 2] = 1.0
+
+
+def _axial_lateral_rhs(kind: StepKind, ctx: Context, b: np.ndarray, drift: _Drift, lateral: str) -> None:
+    if kind.undrained or lateral == "p":
+        b[2] = drift(-(float(ctx.sigma[1]) - float(ctx.sigma[2])))
+    else:
+        b[1] = drift(float(ctx.step_sigma0[1]) - float(ctx.sigma[1]))
+        b[2] = drift(float(ctx.step_sigma0[2]) - float(ctx.sigma[2]))
+    drift.shear(ctx, b)
+
+
+class Isotropic(StepKind):
+    """Isotropic compression or unloading to p_kPa, by increments of mean stress."""
+
+    schema = C.IsotropicStep
+    drive = STRESS
+
+    def nominal_increment(self) -> float:
+        return self.num.d_p_kPa
+
+    def clip(self, h, ctx, q_old):
+        rem = abs(self.step.p_kPa - q_old["p_kPa"])
+        return (rem, True) if rem <= h * (1 + SIZE_TOL) else (h, False)
+
+    def _matrices(self, M, N):
+        for i in range(6):
+            M[i, i] = 1.0
+
+    def _rhs(self, ctx, h, b, drift):
+        p = ctx.mean_stress()
+        s = 1.0 if self.step.p_kPa >= p else -1.0
+        for i in range(3):
+            # the increment, and any deviator drift restored so that the path stays isotropic
+            b[i] = s * h + drift(p - float(ctx.sigma[i]))
+        drift.shear(ctx, b)
+
+
+class General(StepKind):
+    """Each Voigt component ramped linearly to its strain or stress target in equal increments."""
+
+    schema = C.GeneralStep
+    drive = RAMP
+
+    def nominal_increment(self) -> float:
+        return 1.0 / self.step.increments
+
+    def adaptive(self) -> bool:
+        return False
+
+    def clip(self, h, ctx, q_old):
+        rem = 1.0 - ctx.ramp_done
+        return (rem, True) if rem <= h * (1 + SIZE_TOL) else (h, False)
+
+    def _matrices(self, M, N):
+        for i, comp in enumerate(C._COMPONENTS):
+            if f"eps_{comp}" in self.step.targets:
+                N[i, i] = 1.0
+            else:
+                M[i, i] = 1.0
+
+    def _rhs(self, ctx, h, b, drift):
+        t = self.step.targets
+        for i, comp in enumerate(C._COMPONENTS):
+            if f"eps_{comp}" in t:
+                b[i] = h * (t[f"eps_{comp}"] - ctx.step_eps0[i])
+            else:
+                b[i] = h * (t[f"sig_{comp}_kPa"] - ctx.step_sigma0[i])
+
+    def committed(self, ctx, h):
+        ctx.ramp_done += h
+
+
+class Triaxial(StepKind):
+    """Axial compression or extension, drained (constant sigma_r or constant p) or undrained."""
+
+    schema = C.TriaxialStep
+
+    def _matrices(self, M, N):
+        super()._matrices(M, N)
+        _axial_lateral(self, M, N, self.step.lateral or "sigma_r")
+
+    def _rhs(self, ctx, h, b, drift):
+        b[0] = h if self.step.direction == "compression" else -h
+        _axial_lateral_rhs(self, ctx, b, drift, self.step.lateral or "sigma_r")
+
+
+class TrueTriaxial(StepKind):
+    """Axial compression at constant p and constant b = (sigma_2 - sigma_3)/(sigma_1 - sigma_3)."""
+
+    schema = C.TrueTriaxialStep
+
+    def _matrices(self, M, N):
+        super()._matrices(M, N)
+        N[0, 0] = 1.0
+        M[1, :3] = 1.0 / 3.0
+        M[2, :3] = (-self.step.b, 1.0, self.step.b - 1.0)
+
+    def _rhs(self, ctx, h, b, drift):
+        b[0] = h
+        b[2] = drift(-float(self.M[2, :3] @ ctx.sigma[:3]))
+        drift.shear(ctx, b)
+
+
+class Oedometric(StepKind):
+    """Axial loading or unloading with no lateral strain."""
+
+    schema = C.OedometricStep
+    wrong_side_keys = ("eps_a", "eps_v")
+
+    def _matrices(self, M, N):
+        super()._matrices(M, N)
+        N[0, 0] = N[1, 1] = N[2, 2] = 1.0
+
+    def _rhs(self, ctx, h, b, drift):
+        b[0] = h if self.step.direction == "loading" else -h
+        drift.shear(ctx, b)
+
+
+class CyclicTriaxial(StepKind):
+    """Axial strain driven back and forth between +-amplitude of q (stress control) or of eps_a
+    (strain control), at constant total lateral stress."""
+
+    schema = C.CyclicTriaxialStep
+    cyclic = True
+
+    def clip(self, h, ctx, q_old):
+        return h, False  # ends on its events (reversals counted, targets crossed)
+
+    def _matrices(self, M, N):
+        super()._matrices(M, N)
+        _axial_lateral(self, M, N, "sigma_r")
+
+    def _rhs(self, ctx, h, b, drift):
+        b[0] = ctx.cyc_sign * h
+        _axial_lateral_rhs(self, ctx, b, drift, "sigma_r")
+
+    def start(self, ctx):
+        super().start(ctx)
+        ctx.cyc_sign, ctx.reversals = 1.0, 0
+        ctx.cycle_eps_hist = [float(ctx.eps[0])]
+
+    def reversal(self, q_new, ctx):
+        st = self.step
+        key, amp = ("q_kPa", st.amplitude_q_kPa) if st.control == "stress" else ("eps_a", st.amplitude_eps_a)
+        tv = ctx.cyc_sign * amp
+        return ("reverse", key, tv) if (q_new[key] - tv) * ctx.cyc_sign >= 0 else None
+
+    def reverse(self, ctx: Context, eps_a: float) -> None:
+        """The load direction turns at axial strain eps_a."""
+        ctx.reversals += 1
+        ctx.cyc_sign *= -1.0
+        ctx.cycle_eps_hist.append(eps_a)
+
+
+KINDS = {k.schema: k for k in (Isotropic, General, Triaxial, TrueTriaxial, Oedometric, CyclicTriaxial)}
+
+
+def kind_of(step, num: C.NumericsConfig) -> StepKind:
+    """The driver of one step of a config."""
+    try:
+        return KINDS[type(step)](step, num)
+    except KeyError:  # pragma: no cover - the schema admits only the kinds above
+        raise TypeError(f"no driver for the step kind {type(step).__name__}") from None
