@@ -822,7 +822,6 @@ def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> 
 @dataclass
 class ContactInfo:
     n_plastic: int = 0
-    n_open: int = 0
     substeps: int = 0
     start: np.ndarray | None = None  # (N, 5) converged returns (row 0 <= 0: elastic)
 
@@ -861,6 +860,5 @@ def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad:
                      f"no return continues it: a model limit of this parameter set")
         raise ContactFailure(f"{_REASONS[int(status[bad])]} (direction {bad + 1}, f_n = {fn[bad]:.4g} N, "
                              f"also in {int(n_split[bad])} substeps){limit}", final=ratio is not None and ratio <= 0.0)
-    info = ContactInfo(int(np.count_nonzero(status == _PLASTIC)), int(np.count_nonzero(status == _OPEN)),
-                       int(np.max(n_split)) if N else 1, V)
+    info = ContactInfo(int(np.count_nonzero(status == _PLASTIC)), int(np.max(n_split)) if N else 1, V)
     return o_fn, o_fr, o_al, o_f0, K, info

@@ -17,6 +17,7 @@ from __future__ import annotations
 import logging
 import warnings
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -303,6 +304,238 @@ class Control:
     tol: float
 
 
+class _Contacts(NamedTuple):
+    """The contact returns at one iterate: forces, state variables, tangents (N, 3, 3), info."""
+
+    fn: np.ndarray
+    fr: np.ndarray
+    al: np.ndarray
+    fn0: np.ndarray
+    K: np.ndarray
+    info: object
+
+    def forces(self) -> np.ndarray:
+        """(N, 3): f_n and the two tangential forces."""
+        return np.concatenate([self.fn[:, None], self.fr], axis=1)
+
+
+class _Iterate(NamedTuple):
+    """A Newton iterate: its merit, unknowns, contact returns and residual (and, for a trial,
+    the line-search step and the direction it came from)."""
+
+    merit: float
+    dd: np.ndarray
+    dsig: np.ndarray
+    deps: np.ndarray
+    contacts: _Contacts
+    R: np.ndarray
+    step: float = 1.0
+    kind: str = ""
+
+
+NEWTON_HALVINGS = 6  # line-search halvings along the Newton direction (8 along the minimum-norm one)
+MIN_NORM_HALVINGS = 8
+HARD_CUT = 0.25  # a Newton step cut below this signals a (near-)singular system: try the minimum-norm one
+GOOD_START = 0.05  # a predictor with a merit below this is taken without trying the others
+STALL_AFTER = 10  # a Newton that has not halved its merit over 5 iterations after this many has stalled
+
+
+class _GeneralIncrement:
+    """The general increment solver: one Newton on the bordered (3N + 6 [+ 6]) system, by static
+    condensation where the contact tangents allow it, else by LU or the minimum-norm direction."""
+
+    def __init__(self, cp: Coupling, cparams: ContactParams, c, sigma, fn, fr, al, fn0, deps, ab, ad,
+                 tol: float, control: Control | None, pp):
+        self.cp, self.sigma, self.tol, self.control = cp, sigma, tol, control
+        self.state0 = (fn, fr, al, fn0)
+        self.cparams, self.ab, self.ad, self.pp = cparams, ab, ad, pp
+        N = self.N = fn.shape[0]
+        n3 = self.n3 = 3 * N
+        self.mixed = control is not None
+        nx = n3 + 6 + (6 if self.mixed else 0)
+        self.fscale = float(np.mean(fn))
+        self.escale = max(float(np.max(np.abs(deps))), 1e-14)
+        self.c_of = c if callable(c) else (lambda ev, _c=float(c): (_c, 0.0))
+        eye6 = np.eye(6)
+        if self.mixed:
+            self.M_MPa = control.M * 1e3  # d_sigma is in MPa here
+            self.rw = tol / (control.tol * control.scale)  # control rows in units of the equilibrium merit
+        self.Mc = self.M_MPa if self.mixed else eye6
+        self.Nc = control.N if self.mixed else eye6
+        self.c, self.Lc, self.dc = self.coupling(deps)
+        rows = np.arange(n3).reshape(N, 3)
+        self.bi = np.repeat(rows, 3, axis=1).ravel()
+        self.bj = np.tile(rows, (1, 3)).ravel()
+        J = self.J = np.zeros((nx, nx))
+        J[:n3, n3:n3 + 6] = -self.Lc.reshape(n3, 6)
+        J[n3:n3 + 6, :n3] = np.transpose(cp.G, (1, 0, 2)).reshape(6, n3)
+        if self.mixed:
+            J[n3:n3 + 6, n3 + 6:] = -np.eye(6)
+            J[n3 + 6:, n3:n3 + 6] = self.M_MPa
+            J[n3 + 6:, n3 + 6:] = control.N
+        self.warm = None  # the returns of the current iterate start those of the next
+        self.W = None
+        self.total_sub = 0
+        self.reason, self.final = "", False  # the last contact failure; final: no smaller increment avoids it
+
+    def coupling(self, de):
+        """c, the localization operator c L (N, 3, 6) and dc/d eps_v at the strain de."""
+        cv, dc = self.c_of(float(de[0] + de[1] + de[2]))
+        return cv, cv * self.cp.L, dc
+
+    def evaluate(self, dd) -> _Contacts:
+        """The contact returns for the displacement increments dd (raises ContactFailure)."""
+        fn, fr, al, fn0 = self.state0
+        return _Contacts(*integrate_with_tangent(self.cparams, fn, fr, al, fn0, dd, self.ab, self.ad, self.pp,
+                                                 self.warm))
+
+    def residual(self, dd, dsig, deps, ct: _Contacts):
+        """(R, merit): the residual of localization, best fit [and control] and its scaled max."""
+        Lc_t = self.Lc if not self.mixed else self.coupling(deps)[1]
+        Rc = ct.forces() - np.einsum("aij,j->ai", Lc_t, self.sigma + dsig)
+        Rk = np.einsum("aij,aj->i", self.cp.G, dd) - deps
+        merit = max(float(np.max(np.abs(Rc))) / self.fscale, float(np.max(np.abs(Rk))) / self.escale)
+        if not self.mixed:
+            return np.concatenate([Rc.ravel(), Rk]), merit
+        ctl = self.control
+        Rr = self.M_MPa @ dsig + ctl.N @ deps - ctl.b
+        merit = max(merit, float(np.max(np.abs(Rr) * self.rw)))
+        return np.concatenate([Rc.ravel(), Rk, Rr]), merit
+
+    def failure(self, it: int, x: _Iterate, reason: str, final: bool = False) -> IncrementFailure:
+        """The IncrementFailure of this increment at iterate x."""
+        info = SolveInfo(False, it, x.merit, self.total_sub, x.contacts.info.n_plastic, reason)
+        return IncrementFailure(reason, info, final=final)
+
+    def predict(self, cands, deps) -> _Iterate:
+        """The best of the predictors (the caller's first): the lowest starting merit wins."""
+        best = None
+        for cand in cands:
+            if best is not None and best.merit < GOOD_START:
+                break  # a good start: the other predictors are not tried
+            try:
+                ct = self.evaluate(cand)
+            except ContactFailure as exc:
+                self.reason, self.final = str(exc), exc.final
+                continue
+            ds = average_stress(self.cp, 1.0 / (self.c * self.cp.l), ct.forces()) - self.sigma
+            m = self.residual(cand, ds, deps, ct)[1]
+            if best is None or m < best.merit:
+                best = _Iterate(m, cand, ds, deps, ct, None)
+        if best is None:
+            raise IncrementFailure(f"contact law failed at the predictor: {self.reason}",
+                                   SolveInfo(False, 0, np.inf, 0, 0, self.reason), final=self.final)
+        self.warm = best.contacts.info.start
+        self.total_sub += best.contacts.info.substeps
+        R, merit = self.residual(best.dd, best.dsig, deps, best.contacts)
+        return best._replace(R=R, merit=merit)
+
+    def linearize(self, x: _Iterate) -> None:
+        """The bordered Jacobian (and W = dc/d eps_v L (sigma + dsig)) at the iterate x."""
+        n3, J = self.n3, self.J
+        J[:n3, :n3] = 0.0
+        J[self.bi, self.bj] = x.contacts.K.reshape(self.N, 9).ravel()
+        # the localization at the current strain: N/V at the end of the increment
+        if self.mixed:
+            self.c, self.Lc, self.dc = self.coupling(x.deps)
+            J[:n3, n3:n3 + 6] = -self.Lc.reshape(n3, 6)
+        self.W = self.dc * np.einsum("aij,j->ai", self.cp.L, self.sigma + x.dsig)
+        if self.mixed:
+            J[:n3, n3 + 6:n3 + 9] = -self.W.reshape(n3, 1)
+
+    def condensed_newton(self, K, R):
+        """The Newton direction by static condensation of the contact unknowns (the same
+        vector as the bordered LU, at a fraction of its cost), or None where a contact
+        tangent is (nearly) singular: the bordered system then takes over."""
+        try:
+            ok, dx = _condensed_step(K, self.Lc, self.cp.G, R, self.Mc, self.Nc, self.mixed, self.W)
+        except Exception:  # numba's LinAlgError for an exactly singular reduced system
+            return None
+        return dx if ok else None
+
+    def search(self, x: _Iterate) -> _Iterate | None:
+        """The best trial along the Newton direction, then, where that had to be cut hard,
+        along the minimum-norm one (line search on the merit)."""
+        trial = None
+        for kind in ("newton", "min-norm"):
+            dx = self.condensed_newton(x.contacts.K, x.R) if kind == "newton" else None
+            if dx is None:
+                dx = _direction(self.J, -x.R, kind)
+            if dx is None:
+                continue
+            trial = self._line_search(x, dx, kind, trial)
+            # a Newton step that had to be cut hard signals a (near-)singular bordered
+            # system: many contacts sliding at a zero plastic modulus (critical state)
+            # leave the split of the strain among them undetermined.  The minimum-norm
+            # direction picks the smallest slips; the stress is unaffected.
+            if trial is not None and trial.merit < x.merit and trial.step >= HARD_CUT:
+                break
+        return trial
+
+    def _line_search(self, x: _Iterate, dx, kind: str, trial: _Iterate | None) -> _Iterate | None:
+        n3, step = self.n3, 1.0
+        for _ in range(NEWTON_HALVINGS if kind == "newton" else MIN_NORM_HALVINGS):
+            dd_t = x.dd + step * dx[:n3].reshape(self.N, 3)
+            ds_t = x.dsig + step * dx[n3:n3 + 6]
+            de_t = x.deps if not self.mixed else x.deps + step * dx[n3 + 6:]
+            try:
+                ct = self.evaluate(dd_t)
+            except ContactFailure as exc:
+                _LOG.debug("contact failure %s at step %g", exc, step)
+                self.reason, self.final = str(exc), exc.final
+                step *= 0.5
+                continue
+            self.total_sub += ct.info.substeps
+            R_t, m_t = self.residual(dd_t, ds_t, de_t, ct)
+            if trial is None or m_t < trial.merit:
+                trial = _Iterate(m_t, dd_t, ds_t, de_t, ct, R_t, step, kind)
+            if m_t < (1.0 - 1e-4 * step) * x.merit or m_t <= self.tol:
+                break
+            step *= 0.5
+        return trial
+
+    def solve(self, dd0, deps, max_iter: int):
+        """Newton from the best predictor to the tolerance: (dsig, dd, (fn, fr, al, fn0), D, S,
+        info, deps), or IncrementFailure."""
+        x = self.predict(dd0 if isinstance(dd0, (list, tuple)) else [dd0], deps)
+        it, hist = 0, []
+        while True:
+            self.linearize(x)
+            if x.merit <= self.tol:
+                break
+            hist.append(x.merit)
+            # a Newton that has stopped contracting (elastic/plastic switching around a
+            # neutral contact) is better cut back by the driver than iterated on
+            stalled = it >= STALL_AFTER and x.merit > 0.5 * hist[-6]
+            if it >= max_iter or stalled:
+                raise self.failure(it, x, f"no convergence in {it} iterations (residual {x.merit:.2e})")
+            it += 1
+            trial = self.search(x)
+            if trial is None or not trial.merit < x.merit:
+                if x.merit <= STALL_ACCEPT * self.tol:
+                    # no descent left at a residual this small: the round-off floor of the
+                    # (badly scaled) bordered system, accepted as converged (as the contact
+                    # return accepts a stall within 1e3 of its tolerance); the residual is reported
+                    break
+                raise self.failure(it, x, f"contact law failed along the Newton direction: {self.reason}"
+                                   if trial is None else f"no descent along the Newton or minimum-norm "
+                                   f"direction (residual {x.merit:.2e})", final=trial is None and self.final)
+            x = trial
+            self.warm = x.contacts.info.start
+            _LOG.debug("newton %d merit %.3e step %g %s plastic %d", it, x.merit, x.step, x.kind,
+                       x.contacts.info.n_plastic)
+        return self._finish(it, x)
+
+    def _finish(self, it: int, x: _Iterate):
+        if not np.isfinite(x.merit):
+            raise self.failure(it, x, "non-finite residual")
+        tangent = macro_tangent(self.cp, x.contacts.K, self.Lc, self.W)
+        if tangent is None:
+            raise self.failure(it, x, "singular tangent")
+        info = SolveInfo(True, it, x.merit, self.total_sub, x.contacts.info.n_plastic)
+        return x.dsig, x.dd, x.contacts[:4], tangent[0], tangent[1], info, x.deps
+
+
 def solve_increment(cp: Coupling, cparams: ContactParams, c, sigma: np.ndarray,
                     fn, fr, al, fn0, deps: np.ndarray, dd0: np.ndarray, ab: float, ad: float,
                     tol: float, max_iter: int, control: Control | None = None, pp=None):
@@ -312,173 +545,8 @@ def solve_increment(cp: Coupling, cparams: ContactParams, c, sigma: np.ndarray,
     start of the increment), or a function eps_v -> (c, dc/d eps_v) of the volumetric strain
     of the increment (N/V at the end of the increment, implicit).
     Returns (dsig, dd, (fn, fr, al, fn0), D, S, info, deps)."""
-    N = fn.shape[0]
-    n3 = 3 * N
-    nx = n3 + 6 + (6 if control is not None else 0)
-    fscale = float(np.mean(fn))
-    escale = max(float(np.max(np.abs(deps))), 1e-14)
-    if control is not None:
-        M_MPa = control.M * 1e3  # d_sigma is in MPa here
-        rw = tol / (control.tol * control.scale)  # control rows in units of the equilibrium merit
-    rows = np.arange(n3).reshape(N, 3)
-    bi = np.repeat(rows, 3, axis=1).ravel()
-    bj = np.tile(rows, (1, 3)).ravel()
-    c_of = c if callable(c) else (lambda ev, _c=float(c): (_c, 0.0))
-    mixed = control is not None
-
-    def coupling(de):
-        """c, the localization operator c L (N, 3, 6) and dc/d eps_v at the strain de."""
-        cv, dc = c_of(float(de[0] + de[1] + de[2]))
-        return cv, cv * cp.L, dc
-
-    c, Lc, dc = coupling(deps)
-
-    warm = [None]  # the returns of the current iterate start those of the next
-    eye6 = np.eye(6)
-
-    Mc = M_MPa if control is not None else eye6
-    Nc = control.N if control is not None else eye6
-
-    def condensed_newton(K, R):
-        """The Newton direction by static condensation of the contact unknowns (the same
-        vector as the bordered LU, at a fraction of its cost), or None where a contact
-        tangent is (nearly) singular: the bordered system then takes over."""
-        try:
-            ok, dx = _condensed_step(K, Lc, cp.G, R, Mc, Nc, mixed, W)
-        except Exception:  # numba's LinAlgError for an exactly singular reduced system
-            return None
-        return dx if ok else None
-
-    def evaluate(dd):
-        return integrate_with_tangent(cparams, fn, fr, al, fn0, dd, ab, ad, pp, warm[0])
-
-    def residual(dd, dsig, deps, contact):
-        f = np.concatenate([contact[0][:, None], contact[1]], axis=1)
-        Lc_t = Lc if not mixed else coupling(deps)[1]
-        Rc = f - np.einsum("aij,j->ai", Lc_t, sigma + dsig)
-        Rk = np.einsum("aij,aj->i", cp.G, dd) - deps
-        merit = max(float(np.max(np.abs(Rc))) / fscale, float(np.max(np.abs(Rk))) / escale)
-        if control is None:
-            return np.concatenate([Rc.ravel(), Rk]), merit
-        Rr = M_MPa @ dsig + control.N @ deps - control.b
-        merit = max(merit, float(np.max(np.abs(Rr) * rw)))
-        return np.concatenate([Rc.ravel(), Rk, Rr]), merit
-
-    total_sub = 0
-    final = False  # a contact failure that no smaller increment avoids
-    # predictors (the caller's first): the best starting residual wins
-    cands = dd0 if isinstance(dd0, (list, tuple)) else [dd0]
-    best = None
-    reason = ""
-    for cand in cands:
-        if best is not None and best[0] < 0.05:
-            break  # a good start: the other predictors are not tried
-        try:
-            ct = evaluate(cand)
-        except ContactFailure as exc:
-            reason, final = str(exc), exc.final
-            continue
-        f0 = np.concatenate([ct[0][:, None], ct[1]], axis=1)
-        ds = average_stress(cp, 1.0 / (c * cp.l), f0) - sigma
-        m = residual(cand, ds, deps, ct)[1]
-        if best is None or m < best[0]:
-            best = (m, cand, ds, ct)
-    if best is None:
-        raise IncrementFailure(f"contact law failed at the predictor: {reason}",
-                               SolveInfo(False, 0, np.inf, 0, 0, reason), final=final)
-    _, dd, dsig, contact = best
-    warm[0] = contact[5].start
-    R, merit = residual(dd, dsig, deps, contact)
-    total_sub += contact[5].substeps
-    it = 0
-    hist: list[float] = []
-    J = np.zeros((nx, nx))
-    J[:n3, n3:n3 + 6] = -Lc.reshape(n3, 6)
-    J[n3:n3 + 6, :n3] = np.transpose(cp.G, (1, 0, 2)).reshape(6, n3)
-    if control is not None:
-        J[n3:n3 + 6, n3 + 6:] = -np.eye(6)
-        J[n3 + 6:, n3:n3 + 6] = M_MPa
-        J[n3 + 6:, n3 + 6:] = control.N
-    ones3 = np.zeros(6)
-    ones3[:3] = 1.0
-    while True:
-        K = contact[4]
-        J[:n3, :n3] = 0.0
-        J[bi, bj] = K.reshape(N, 9).ravel()
-        # the localization at the current strain: N/V at the end of the increment
-        if mixed:
-            c, Lc, dc = coupling(deps)
-            J[:n3, n3:n3 + 6] = -Lc.reshape(n3, 6)
-        W = dc * np.einsum("aij,j->ai", cp.L, sigma + dsig)  # d(c L (sigma + dsig))/d eps_v
-        if mixed:
-            J[:n3, n3 + 6:n3 + 9] = -W.reshape(n3, 1)
-        if merit <= tol:
-            break
-        hist.append(merit)
-        # a Newton that has stopped contracting (elastic/plastic switching around a
-        # neutral contact) is better cut back by the driver than iterated on
-        stalled = it >= 10 and merit > 0.5 * hist[-6]
-        if it >= max_iter or stalled:
-            info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
-                             f"no convergence in {it} iterations (residual {merit:.2e})")
-            raise IncrementFailure(info.reason, info)
-        rhs = -R
-        it += 1
-        trial = None
-        for kind in ("newton", "min-norm"):
-            dx = condensed_newton(K, R) if kind == "newton" else None
-            if dx is None:
-                dx = _direction(J, rhs, kind)
-            if dx is None:
-                continue
-            step = 1.0
-            for _ls in range(6 if kind == "newton" else 8):
-                dd_t = dd + step * dx[:n3].reshape(N, 3)
-                ds_t = dsig + step * dx[n3:n3 + 6]
-                de_t = deps if control is None else deps + step * dx[n3 + 6:]
-                try:
-                    ct = evaluate(dd_t)
-                except ContactFailure as exc:
-                    _LOG.debug("contact failure %s at step %g", exc, step)
-                    reason, final = str(exc), exc.final
-                    step *= 0.5
-                    continue
-                total_sub += ct[5].substeps
-                R_t, m_t = residual(dd_t, ds_t, de_t, ct)
-                if trial is None or m_t < trial[0]:
-                    trial = (m_t, dd_t, ds_t, de_t, ct, R_t, step, kind)
-                if m_t < (1.0 - 1e-4 * step) * merit or m_t <= tol:
-                    break
-                step *= 0.5
-            # a Newton step that had to be cut hard signals a (near-)singular bordered
-            # system: many contacts sliding at a zero plastic modulus (critical state)
-            # leave the split of the strain among them undetermined.  The minimum-norm
-            # direction picks the smallest slips; the stress is unaffected.
-            if trial is not None and trial[0] < merit and trial[6] >= 0.25:
-                break
-        if trial is None or not trial[0] < merit:
-            if merit <= STALL_ACCEPT * tol:
-                # no descent left at a residual this small: the round-off floor of the
-                # (badly scaled) bordered system, accepted as converged (as the contact
-                # return accepts a stall within 1e3 of its tolerance); the residual is reported
-                break
-            info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic,
-                             f"contact law failed along the Newton direction: {reason}" if trial is None else
-                             f"no descent along the Newton or minimum-norm direction (residual {merit:.2e})")
-            raise IncrementFailure(info.reason, info, final=trial is None and final)
-        m_t, dd_t, ds_t, de_t, ct, R_t, step, kind = trial
-        dd, dsig, deps, contact, R, merit = dd_t, ds_t, de_t, ct, R_t, m_t
-        warm[0] = contact[5].start
-        _LOG.debug("newton %d merit %.3e step %g %s plastic %d", it, merit, step, kind, ct[5].n_plastic)
-    if not np.isfinite(merit):
-        info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "non-finite residual")
-        raise IncrementFailure(info.reason, info)
-    tangent = macro_tangent(cp, contact[4], Lc, W)
-    if tangent is None:
-        info = SolveInfo(False, it, merit, total_sub, contact[5].n_plastic, "singular tangent")
-        raise IncrementFailure(info.reason, info)
-    info = SolveInfo(True, it, merit, total_sub, contact[5].n_plastic)
-    return dsig, dd, contact[:4], tangent[0], tangent[1], info, deps
+    solver = _GeneralIncrement(cp, cparams, c, sigma, fn, fr, al, fn0, deps, ab, ad, tol, control, pp)
+    return solver.solve(dd0, deps, max_iter)
 
 
 def macro_tangent(cp: Coupling, K: np.ndarray, Lc: np.ndarray, W: np.ndarray):
