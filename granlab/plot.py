@@ -1,5 +1,9 @@
 """Figures from results: pure functions (results -> matplotlib Figures); saving is the CLI's job.
 
+The figures are ``matplotlib.figure.Figure`` objects on their own Agg canvas, not made through
+pyplot: importing this module or drawing a figure neither chooses nor changes the user's
+matplotlib backend.
+
 Layout rules (the same for 1 to 25 tests):
 
 - a simulation is a line, its measurement markers of the same colour (and a marker shape of
@@ -23,16 +27,16 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import matplotlib
+import sys
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.legend_handler import HandlerTuple  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.legend_handler import HandlerTuple
+from matplotlib.lines import Line2D
 
-from .experiments import load_experiment  # noqa: E402
+from .experiments import load_experiment
 
 LABELS = {
     "eps_a": "axial strain ε_a [%]", "eps_v": "volumetric strain ε_v [%] (compression +)",
@@ -54,6 +58,29 @@ COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e3
 MARKERS = ["o", "s", "^", "D", "v", "P", "X", "<", ">", "h"]
 GROUP_ORDER = ["drained triaxial compression", "drained triaxial extension", "undrained triaxial compression",
                "undrained triaxial extension", "true triaxial", "oedometric", "isotropic", "general"]
+
+
+# ------------------------------------------------------------------ figures without pyplot
+def figure(**kw) -> Figure:
+    """A Figure (``Figure`` keywords, figsize in inches) on its own Agg canvas, which pyplot does not
+    manage: no backend is chosen, no window opens, and it is freed with its last reference."""
+    fig = Figure(**kw)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def subplots(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] | None = None,
+             layout: str | None = "constrained", **kw):
+    """(Figure, axes) like ``pyplot.subplots`` (figsize in inches), the figure made by ``figure``."""
+    fig = figure(figsize=figsize, layout=layout)
+    return fig, fig.subplots(nrows, ncols, **kw)
+
+
+def release(fig) -> None:
+    """Close a figure in pyplot where pyplot manages it (figures of ``subplots`` need nothing)."""
+    plt = sys.modules.get("matplotlib.pyplot")
+    if plt is not None:
+        plt.close(fig)
 
 
 # ------------------------------------------------------------------ loading
@@ -304,7 +331,7 @@ def _grid(rows, title):
         w, h = 2.6, 2.2
     else:
         w, h = 5.6, 3.7  # 4 in for the axes, the rest for the legend on the right
-    fig, axes = plt.subplots(len(rows), ncols, figsize=(w * ncols + 0.4, h * len(rows) + 0.6), squeeze=False,
+    fig, axes = subplots(len(rows), ncols, figsize=(w * ncols + 0.4, h * len(rows) + 0.6), squeeze=False,
                              layout="constrained")
     fig.suptitle(title, fontsize=10)
     out = []
@@ -491,7 +518,7 @@ def _paper_layout(title, summary, data, exps, groups):
     """The layout of the paper's Figs. 2 and 3: q and e against eps_a side by side, one row per
     drained group, one legend per row outside the axes."""
     n_rows = len(groups)
-    fig, axes = plt.subplots(n_rows, 2, figsize=(10.5, 3.6 * n_rows + 0.5), squeeze=False, layout="constrained")
+    fig, axes = subplots(n_rows, 2, figsize=(10.5, 3.6 * n_rows + 0.5), squeeze=False, layout="constrained")
     fig.suptitle(title, fontsize=10)
     for r, (g, names) in enumerate(groups.items()):
         a1, a2 = axes[r]
@@ -562,7 +589,7 @@ def cyclic_figures(title: str, summary: dict, data: dict[str, pd.DataFrame], exp
     # r_u at the end of each cycle, and double amplitude, against N
     for fname, key_k, key_v, ylab, thr in (("cyclic_ru_N", "k_ru", "ru_end", "ru", RU_LIQUEFIED),
                                            ("cyclic_eps_da_N", "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
-        fig, ax = plt.subplots(figsize=(8.6, 4.0), layout="constrained")
+        fig, ax = subplots(figsize=(8.6, 4.0), layout="constrained")
         fig.suptitle(title, fontsize=10)
         handles, labels = [], []
         for i, n in enumerate(names):
@@ -608,7 +635,7 @@ def cyclic_figures(title: str, summary: dict, data: dict[str, pd.DataFrame], exp
     # q-p' paths and q-eps_a loops: one row per test, the measured test beside it
     for fname, x in (("cyclic_q_p", "p_kPa"), ("cyclic_q_eps_a", "eps_a")):
         ncols = 2 if measured_of else 1
-        fig, axes = plt.subplots(len(names), ncols, figsize=(4.6 * ncols + 0.4, 3.4 * len(names) + 0.5),
+        fig, axes = subplots(len(names), ncols, figsize=(4.6 * ncols + 0.4, 3.4 * len(names) + 0.5),
                                  squeeze=False, layout="constrained")
         fig.suptitle(title, fontsize=10)
         for i, n in enumerate(names):
@@ -632,7 +659,7 @@ def cyclic_figures(title: str, summary: dict, data: dict[str, pd.DataFrame], exp
 
     # one overview row per test (gallery): loops, path, r_u and double amplitude against N
     if len(names) <= 4:
-        fig, axes = plt.subplots(len(names), 4, figsize=(16, 3.4 * len(names) + 0.5), squeeze=False,
+        fig, axes = subplots(len(names), 4, figsize=(16, 3.4 * len(names) + 0.5), squeeze=False,
                                  layout="constrained")
         fig.suptitle(title, fontsize=10)
         for i, n in enumerate(names):
@@ -678,5 +705,5 @@ def save(figs: dict, out: Path, pdf: bool = False, dpi: int = 130) -> list[Path]
         if pdf:
             fig.savefig(out / f"{name}.pdf")
             paths.append(out / f"{name}.pdf")
-        plt.close(fig)
+        release(fig)
     return paths

@@ -8,17 +8,17 @@
   estimate; sliding and strong fractions; psi and phi_K = K/K_c);
 - K - e - p' paths with their end states against the seeds' critical-state references
   K_c = 0.41 p'^0.894 and e_c = 0.663 - 0.008 p'/p_a, and the sand's own critical state line.
+
+As in ``granlab.plot``, the figures are made by ``granlab.plot.figure``, without pyplot, so that
+importing or drawing never chooses the user's matplotlib backend.
 """
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .analysis import anisotropy as an  # noqa: E402
+from .analysis import anisotropy as an
+from .plot import figure
 
 PLANE_DEG = 20.0  # directions within this angle of the x1-x2 plane are drawn on the polar roses
 
@@ -36,8 +36,8 @@ def _fits(snap: dict, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def rose_figure(snaps: list[dict], title: str):
     """Polar roses in the x1-x2 plane: normal (top row) and tangential (bottom row) force."""
     k = max(len(snaps), 1)
-    fig, axes = plt.subplots(2, k, figsize=(3.3 * k, 6.4), subplot_kw=dict(projection="polar"),
-                             constrained_layout=True, squeeze=False)
+    fig = figure(figsize=(3.3 * k, 6.4), constrained_layout=True)
+    axes = fig.subplots(2, k, subplot_kw=dict(projection="polar"), squeeze=False)
     fig.suptitle(f"{title}: contact forces per direction, x1-x2 plane (x1 axial = 0 deg)", fontsize=9)
     th = np.linspace(0.0, 2 * np.pi, 361)
     fmax_n = max([float(np.max(s["fn"])) for s in snaps] + [1e-300])
@@ -65,7 +65,7 @@ def rose_figure(snaps: list[dict], title: str):
 def rose_3d_figure(snaps: list[dict], title: str):
     """3D view: each direction +-n scaled by f_n / f0 and coloured by |f_t| [N]."""
     k = max(len(snaps), 1)
-    fig = plt.figure(figsize=(3.4 * k, 3.8), constrained_layout=True)
+    fig = figure(figsize=(3.4 * k, 3.8), constrained_layout=True)
     fig.suptitle(f"{title}: normal contact force f_n / f0 per direction (colour: |f_t| [N])", fontsize=9)
     tmax = max([float(np.max(s["ft"])) for s in snaps] + [1e-300])
     sc = None
@@ -92,7 +92,8 @@ def rose_3d_figure(snaps: list[dict], title: str):
 
 def anisotropy_figure(data: dict, title: str):
     """Measures against axial strain for every test in ``data`` (name -> DataFrame)."""
-    fig, ax = plt.subplots(2, 2, figsize=(10, 7), constrained_layout=True)
+    fig = figure(figsize=(10, 7), constrained_layout=True)
+    ax = fig.subplots(2, 2)
     fig.suptitle(f"{title}: anisotropy measures (signed against the deviatoric stress)", fontsize=10)
     for i, (name, d) in enumerate(data.items()):
         c = f"C{i % 10}"
@@ -122,7 +123,7 @@ def anisotropy_figure(data: dict, title: str):
 def critical_state_figure(data: dict, title: str, sand_params: dict | None = None,
                           kc_alpha: float = an.KC_ALPHA, kc_zeta: float = an.KC_ZETA):
     """K - p', e - p' and K - e - p' paths (end states marked) against the seeds' references."""
-    fig = plt.figure(figsize=(13, 4.2), constrained_layout=True)
+    fig = figure(figsize=(13, 4.2), constrained_layout=True)
     fig.suptitle(f"{title}: K-e-p' at the end of each test against the critical-state references", fontsize=10)
     a1 = fig.add_subplot(1, 3, 1)
     a2 = fig.add_subplot(1, 3, 2)

@@ -168,15 +168,15 @@ def formulation(summary: dict) -> dict[str, list[tuple[str, str, str]]]:
 
 
 def figure_pngs(figs: dict, dpi: int = 100) -> dict[str, bytes]:
-    """name -> PNG bytes; closes the figures."""
-    import matplotlib.pyplot as plt
+    """name -> PNG bytes (dpi: pixels per inch); closes the figures pyplot manages."""
+    from .plot import release
 
     out = {}
     for name, fig in figs.items():
         buf = io.BytesIO()
         fig.savefig(buf, format="png", dpi=dpi)
         out[name] = buf.getvalue()
-        plt.close(fig)
+        release(fig)
     return out
 
 
@@ -234,13 +234,13 @@ def html_page(summary: dict, pngs: dict[str, bytes], data: dict | None = None, s
 def write_pdf(summary: dict, pngs: dict[str, bytes], path: Path, data: dict | None = None) -> None:
     """A PDF: the summary and the options on the first pages, then one figure per page."""
     import matplotlib.image as mpimg
-    import matplotlib.pyplot as plt
     from matplotlib.backends.backend_pdf import PdfPages
+    from matplotlib.figure import Figure
 
     cfg = summary.get("config") or {}
     head, rows = summary_table(summary, data)
     with PdfPages(path) as pdf:
-        fig = plt.figure(figsize=(11.69, 8.27))
+        fig = Figure(figsize=(11.69, 8.27))
         fig.text(0.03, 0.95, cfg.get("title") or "granlab run", fontsize=13, weight="bold")
         fig.text(0.03, 0.92, f"config hash {summary.get('config_hash', '?')} · granlab "
                              f"{summary.get('granlab_version', '?')}", fontsize=8)
@@ -250,7 +250,6 @@ def write_pdf(summary: dict, pngs: dict[str, bytes], path: Path, data: dict | No
         tb.auto_set_font_size(False)
         tb.set_fontsize(6)
         pdf.savefig(fig)
-        plt.close(fig)
         lines = []
         for sec, items in formulation(summary).items():
             lines.append(f"{sec}:")
@@ -258,21 +257,19 @@ def write_pdf(summary: dict, pngs: dict[str, bytes], path: Path, data: dict | No
         lines.append("references:")
         lines += [f"    [{i + 1}] {r}" for i, r in enumerate(summary.get("references", []))]
         for start in range(0, len(lines), 70):
-            fig = plt.figure(figsize=(8.27, 11.69))
+            fig = Figure(figsize=(8.27, 11.69))
             fig.text(0.05, 0.97, "\n".join(lines[start:start + 70]), fontsize=6.5, va="top", family="monospace",
                      wrap=True)
             pdf.savefig(fig)
-            plt.close(fig)
         for name, png in pngs.items():
             img = mpimg.imread(io.BytesIO(png), format="png")
             h, w = img.shape[:2]
-            fig = plt.figure(figsize=(11.69, 11.69 * h / w + 0.4))
+            fig = Figure(figsize=(11.69, 11.69 * h / w + 0.4))
             ax = fig.add_axes([0, 0, 1, 1 - 0.4 / (11.69 * h / w + 0.4)])
             ax.imshow(img)
             ax.axis("off")
             fig.text(0.01, 0.99, f"{name}: {CAPTIONS.get(name, '')}", fontsize=8, va="top")
             pdf.savefig(fig)
-            plt.close(fig)
 
 
 # ------------------------------------------------------------------ the writer

@@ -240,3 +240,37 @@ def test_cyclic_figures_mark_nl_and_set_the_measured_test_beside():
     finally:
         for f in figs.values():
             plt.close(f)
+
+
+def test_figures_leave_the_users_backend_alone(tmp_path):
+    """In a fresh interpreter whose user chose the SVG backend: importing the figure modules,
+    drawing a cyclic programme and a fabric figure and saving them as PNG keeps that backend,
+    and pyplot is never imported (the figures are written by the PNG writer, not by a backend)."""
+    import subprocess
+    import sys
+
+    code = f"""
+import sys, matplotlib
+matplotlib.use("svg")
+import numpy as np, pandas as pd
+from pathlib import Path
+from granlab import plot, plot_fabric, report
+N = np.linspace(0.0, 2.0, 81)
+df = pd.DataFrame({{"step": 1, "eps_a": 0.01 * np.sin(2 * np.pi * N), "q_kPa": 30 * np.sin(2 * np.pi * N),
+                    "p_kPa": 100 - 20 * N, "u_kPa": 20 * N, "sigma_2_kPa": 80 - 20 * N, "sigma_3_kPa": 80 - 20 * N}})
+summary = {{"config": {{"title": "t", "tests": [{{"name": "c", "steps": [{{"kind": "cyclic_triaxial"}}]}}]}},
+            "tests": [{{"name": "c"}}]}}
+figs = plot.programme_figures(summary, {{"c": df}}, {{}})
+figs["anisotropy"] = plot_fabric.anisotropy_figure({{"c": df.assign(a_n=0.1, a_t=0.1, a_c=0.1, qp=0.5, qp_sff=0.5,
+    sliding_fraction=0.1, strong_fraction=0.4, psi=0.0, phi_K=1.0)}}, "t")
+paths = plot.save(figs, Path(sys.argv[1]))
+print(matplotlib.get_backend(), "matplotlib.pyplot" in sys.modules, len(paths))
+"""
+    out = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True,
+                         cwd=Path(__file__).resolve().parents[1], timeout=300)
+    assert out.returncode == 0, out.stderr
+    backend, pyplot_loaded, n = out.stdout.split()
+    assert backend == "svg"
+    assert pyplot_loaded == "False"
+    assert int(n) >= 5 and all((tmp_path / f"{k}.png").stat().st_size > 1000
+                               for k in ("cyclic_ru_N", "cyclic_q_p", "anisotropy"))
