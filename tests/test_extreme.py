@@ -2,6 +2,7 @@
 invariant or a finer run, or with a typed, located error; never a NaN, never a hang."""
 
 import copy
+import re
 
 import numpy as np
 import pytest
@@ -32,6 +33,25 @@ def run(sand=HOSTUN, initial=None, steps=TC5, numerics=None, fabric=None, **par)
 def drained_invariants(d, s3):
     assert np.allclose(d["sigma_3_kPa"], s3, rtol=1e-5)
     assert np.allclose(np.diff(d["q_kPa"]), 3 * np.diff(d["p_kPa"]), atol=1e-5 * s3 * 3)
+
+
+LOCATED = re.compile(r"^step 1 \(triaxial\) stopped at eps_a = (\S+), p = (\S+) kPa, q = (\S+) kPa, "
+                     r"e = (\S+): \S")
+
+
+def stopped_where_it_says(res, s3):
+    """A typed, located stop: the reason names step, strain and state, these are those of the
+    last row kept (to the digits printed), the rows kept are more than the initial one, and
+    they obey the drained invariants."""
+    assert res.status == "failed", "expected a located stop, got " + res.status
+    m = LOCATED.match(res.reason)
+    assert m, res.reason
+    last = res.data.iloc[-1]
+    for text, col in zip(m.groups(), ("eps_a", "p_kPa", "q_kPa", "e")):
+        digits = len(text.split(".")[1]) if "." in text else 0
+        assert abs(float(text) - last[col]) <= 0.51 * 10.0 ** -digits, (col, text, last[col])
+    assert len(res.data) >= 2
+    drained_invariants(res.data, s3)
 
 
 @pytest.mark.slow
@@ -86,22 +106,22 @@ def test_fixed_one_percent_increments_stay_finite_and_drained():
 @pytest.mark.slow
 @pytest.mark.parametrize("case", ["kn0_x0.001", "kn0_x1000", "p0_1kPa", "e0_1.1"])
 def test_failures_are_typed_and_located(case):
-    """Cases at the edge of the solver: each completes with the drained invariants, or stops
-    with the step, strain, state and reason, keeping the finite rows computed so far.
-    (Measured: the first three complete; e0 = 1.1 stops at 0.19 % strain: a contact return
-    that does not converge, also in 16 substeps.)"""
+    """Cases at the edge of the solver, each with its measured outcome: the first three
+    complete with the drained invariants; e0 = 1.1 stops at 0.19 % strain (a contact return
+    that does not converge, also in 16 substeps) with the step, strain, state and reason of its
+    last finite row.  A solver change that alters an outcome fails here: move the case then."""
     kw = {"kn0_x0.001": dict(kn0_N_per_mm=0.417), "kn0_x1000": dict(kn0_N_per_mm=417000.0),
           "p0_1kPa": dict(initial={"p_kPa": 1, "e0": 0.6}),
           # e0 = 1.1, far looser than critical: contacts lose their normal force to plastic
           # contraction, where a return may have no solution; 3 cut-backs bound its cost
           "e0_1.1": dict(initial={"p_kPa": 100, "e0": 1.1}, numerics={"max_cutbacks": 3})}[case]
     res = run(**{"numerics": {}, **kw})
-    if res.status == "failed":
-        assert res.reason.startswith("step 1 (triaxial) stopped at eps_a = ")
-        assert "p = " in res.reason and "e = " in res.reason
-        assert len(res.data) >= 2
-    else:  # once the solver copes, the drained invariants must hold
-        drained_invariants(res.data, (kw.get("initial") or {"p_kPa": 100})["p_kPa"])
+    p0 = (kw.get("initial") or {"p_kPa": 100})["p_kPa"]
+    if case == "e0_1.1":
+        stopped_where_it_says(res, p0)
+    else:
+        assert res.status == "completed", res.reason
+        drained_invariants(res.data, p0)
 
 
 def _p_cs(e, sand=HOSTUN):
@@ -185,12 +205,9 @@ def test_cap_near_its_limit_isotropic():
 
 @pytest.mark.slow
 def test_cap_near_its_limit_in_shear():
-    """The same cap in drained shear: completes with the drained invariants, or stops typed
-    and located (measured: stops at 1.2 % strain, a contact return that does not converge);
-    3 cut-backs bound its cost."""
+    """The same cap in drained shear stops typed and located at its last finite row (measured:
+    at 1.2 % strain, a contact return that does not converge), the rows kept drained;
+    3 cut-backs bound its cost.  Should the solver come to complete it, make this the
+    drained invariants of a completed run."""
     res = run(sand=_capped(1.05), numerics={"max_cutbacks": 3})
-    if res.status == "failed":
-        assert res.reason.startswith("step 1 (triaxial) stopped at eps_a = ")
-        assert len(res.data) >= 2
-    else:
-        drained_invariants(res.data, 100)
+    stopped_where_it_says(res, 100)

@@ -28,7 +28,8 @@ def test_coordination_option_sets_the_bulk_modulus(co):
 
 def test_hardening_scale_none_is_much_softer():
     """Without the k_n/f_n scale the Table 2 set hardly mobilises shear strength
-    (model.md: q ~ 25 kPa at 2 % instead of a peak near 350 kPa)."""
+    (measured: q ~ 25 kPa at 2 % instead of a peak near 350 kPa; the scales: docs/model.md
+    section 4.3)."""
     scaled = drained_triaxial(Material.from_params(**HOSTUN), 100.0, 0.6, 1e-3, 20)
     raw = drained_triaxial(Material.from_params(**{**HOSTUN, "hardening_scale": "none"}), 100.0, 0.6, 1e-3, 20)
     assert raw[-1, 2] < 0.2 * scaled[:, 2].max()
@@ -51,7 +52,7 @@ def test_cap_yields_in_isotropic_compression():
     import yaml
 
     from granlab import config as C
-    from granlab.driver import build_material, run_test
+    from granlab.driver import run_test
 
     sand = yaml.safe_load(open(C.REPO_SANDS / "hostun.yaml"))
     sand["parameters"]["cap"] = {"enabled": True, "ocr": 2.0, "rho_c": 0.01}
@@ -65,6 +66,7 @@ def test_cap_yields_in_isotropic_compression():
     pre, post = slope[p[1:] <= 195], slope[p[:-1] >= 210]
     assert np.ptp(pre) / pre.mean() < 0.05  # elastic: nearly constant
     assert post.mean() > 3 * pre.mean()
-    # the yield point sits at p = 2 p0: the slope changes between 190 and 210 kPa
-    mat = build_material(cfg, cfg.tests[0])
-    assert mat.params.cap and mat.params.ocr == 2.0
+    # the yield point sits at p = OCR p0 = 200 kPa: the first increment that is more than twice
+    # as compressible as the elastic ones starts within 1 % of it (measured: at 200.35 kPa)
+    first = int(np.flatnonzero(slope > 2 * pre.mean())[0])
+    assert p[first] == pytest.approx(2.0 * 100.0, rel=0.01)
