@@ -954,7 +954,7 @@ def config_from_dict(data: dict, source: str = "<config>", base_dir: Path | None
             if isinstance(inner, _LocErrors):
                 lines += [f"{source}: {_fmt_loc(loc)}: {msg}" for loc, msg in inner.items]
         if not lines:
-            lines = _pydantic_lines(err, source, Config, data)
+            lines = _pydantic_lines(err, source, Config)
         raise ConfigError("\n".join(lines)) from None
     if base_dir is not None:
         cfg._base_dir = base_dir

@@ -304,11 +304,6 @@ def _has(df, *cols):
     return df is not None and all(c in df and df[c].notna().any() for c in cols)
 
 
-def _measured_y(exp, y):
-    """The measured column for quantity y (None where the file lacks it)."""
-    return y if _has(exp, "eps_a", y) or (y != "eps_a" and _has(exp, y)) else None
-
-
 def _panel_layout(groups: dict[str, list[str]], max_overlay: int):
     """Rows of panels: [(title, [test names], group, small_multiple)]."""
     overlay = [(g, ns, g, False) for g, ns in groups.items() if len(ns) <= max_overlay]

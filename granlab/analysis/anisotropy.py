@@ -40,9 +40,8 @@ Definitions (each written once here):
   K4 = tr(s s F F);  A' = n^F : n^S with n^X = X/|X| (undefined, NaN, where s or F vanishes,
   |F| <= 1e-10 or |s| <= 1e-10 p).
 - critical-state references (seed DEM of spheres): K_c = 0.41 p'^0.894 (seed 001 Eq. 10),
-  e_c = 0.663 - 0.008 p'/p_a with p_a = 101 kPa (seed 001 Eq. 7), a_c^cr = 0.89 - 0.07 ln p'
-  (seed 002 section 3.5.3.2; p' read in kPa); state parameters psi = e - e_c, phi_K = K/K_c
-  (seed 001 Eq. 13).
+  e_c = 0.663 - 0.008 p'/p_a with p_a = 101 kPa (seed 001 Eq. 7); state parameters
+  psi = e - e_c, phi_K = K/K_c (seed 001 Eq. 13).
 - sliding fraction: weight fraction of the contacts that slide (DEM: |f_t| >= mu f_n; the model:
   directions on their yield surface, i.e. in plastic loading in the last increment);
   strong network: contacts whose f_n exceeds the (weighted) mean normal force (seed 002,
@@ -181,11 +180,6 @@ def K_c(p_kPa, alpha: float = KC_ALPHA, zeta: float = KC_ZETA):
 def e_c_seed(p_kPa, e_gamma: float = 0.663, lam: float = 0.008, xi: float = 1.0, p_a_kPa: float = P_ATM_KPA):
     """Critical void ratio of the seeds' DEM spheres e_c = e_Gamma - lambda (p'/p_a)^xi (seed 001 Eq. 7)."""
     return e_gamma - lam * (np.asarray(p_kPa, dtype=float) / p_a_kPa) ** xi
-
-
-def a_c_critical_seed(p_kPa):
-    """Critical contact-normal anisotropy of the seeds' DEM a_c^cr = 0.89 - 0.07 ln p' (p' in kPa)."""
-    return 0.89 - 0.07 * np.log(np.asarray(p_kPa, dtype=float))
 
 
 def strong_mask(fn: np.ndarray, w: np.ndarray) -> np.ndarray:

@@ -82,10 +82,6 @@ class ProcessExecutor(Executor):
         self.pool.shutdown(wait=not cancel, cancel_futures=cancel)
 
 
-def _evaluate_dask(problem, u):
-    return evaluate(problem, u)
-
-
 class DaskExecutor(Executor):
     """--scheduler ADDR: the workers of a Dask distributed scheduler (optional extra
     ``granlab[distributed]``).  Dask's nanny starts worker processes with single-threaded BLAS."""
@@ -102,7 +98,7 @@ class DaskExecutor(Executor):
         [self._problem] = self.client.scatter([problem], broadcast=True, hash=False)
 
     def map(self, items):
-        futures = [self.client.submit(_evaluate_dask, self._problem, x, pure=False) for x in items]
+        futures = [self.client.submit(evaluate, self._problem, x, pure=False) for x in items]
         return self.client.gather(futures)  # a list in submission order
 
     def close(self, cancel=False):

@@ -10,12 +10,6 @@ import math
 
 import numpy as np
 
-VOIGT = ((0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1))
-ONE = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
-# weights that turn a tensor-shear Voigt dot product into the full double contraction
-DOUBLE = np.array([1.0, 1.0, 1.0, 2.0, 2.0, 2.0])
-
-
 def to_tensor(v: np.ndarray) -> np.ndarray:
     v = np.asarray(v)
     return np.array([[v[0], v[5], v[4]], [v[5], v[1], v[3]], [v[4], v[3], v[2]]])
@@ -24,10 +18,6 @@ def to_tensor(v: np.ndarray) -> np.ndarray:
 def to_voigt(t: np.ndarray) -> np.ndarray:
     t = np.asarray(t)
     return np.array([t[0, 0], t[1, 1], t[2, 2], t[1, 2], t[0, 2], t[0, 1]])
-
-
-def mean(v: np.ndarray) -> float:
-    return float(v[0] + v[1] + v[2]) / 3.0
 
 
 def deviatoric_norm(v: np.ndarray) -> float:
