@@ -19,14 +19,13 @@ A mapping file (YAML) has the keys of an experiment mapping: ``columns`` (quanti
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 import yaml
 
 from .analysis.anisotropy import ContactSet
-from .experiments import yaml_where
+from .experiments import column_floats, read_csv_rows, yaml_where
 
 KIND = {"n_x": "-", "n_y": "-", "n_z": "-", "f_n": "force", "ft_x": "force", "ft_y": "force", "ft_z": "force",
         "l_x": "length", "l_y": "length", "l_z": "length", "id_1": "id", "id_2": "id"}
@@ -56,38 +55,42 @@ def load_mapping(path: str | Path) -> dict:
     return data
 
 
-def load_contacts(path: str | Path, mapping: dict | None = None, source: str | None = None) -> tuple[ContactSet, dict]:
-    """Read a contact CSV into a ContactSet (weights 1/N).  Returns (contacts, extras) with
-    extras: branch (N, 3) [mm] or None, ids (N, 2) or None, rows (file line numbers)."""
-    path = Path(path)
-    mapping = mapping or {}
-    src = source or str(path)
+def _mapping_parts(mapping: dict, src: str) -> tuple[dict | None, dict, set]:
+    """(columns, units, flip_sign) of a mapping, every quantity named checked against KIND."""
     columns = mapping.get("columns") or None
     units = dict(mapping.get("units") or {})
     flips = set(mapping.get("flip_sign") or [])
     for q in list(columns or {}) + list(units) + list(flips):
         if q not in KIND:
             raise ContactFileError(f"{src}: unknown quantity {q!r}; allowed: {', '.join(KIND)}")
-    if not path.is_file():
-        raise ContactFileError(f"{path}: contact file not found")
-    try:
-        with open(path, newline="") as fh:
-            rd = csv.reader(fh)
-            rows, lines = [], []
-            for r in rd:
-                if r and any(t.strip() for t in r) and not r[0].lstrip().startswith("#"):
-                    rows.append(r)
-                    lines.append(rd.line_num)
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ContactFileError(f"{path}: cannot read as CSV ({exc})") from None
-    if len(rows) < 2:
-        raise ContactFileError(f"{path}: needs a header line and at least one contact row")
-    header = [h.strip() for h in rows[0]]
+    return columns, units, flips
+
+
+def _column_map(path: Path, header: list[str], columns: dict | None) -> dict:
+    """quantity -> column: the mapping's columns, or the header's granlab names; the required ones checked."""
     cmap = dict(columns) if columns else {h: h for h in header if h in KIND}
     for q in REQUIRED:
         if q not in cmap:
             raise ContactFileError(f"{path}: missing column for {q!r}; required: {', '.join(REQUIRED)} "
                                    f"(columns are: {', '.join(header)})")
+    return cmap
+
+
+def _column_ids(path: Path, rows: list, lines: list[int], j: int, col: str) -> np.ndarray:
+    """Column j of the data rows as particle ids (text, none empty)."""
+    v = np.empty(len(rows) - 1, dtype=object)
+    for i, r in enumerate(rows[1:]):
+        tok = r[j].strip() if j < len(r) else ""
+        if not tok:
+            raise ContactFileError(f"{path}: row {lines[i + 1]}, column {col!r}: empty particle id")
+        v[i] = tok
+    return v
+
+
+def _read_columns(path: Path, src: str, rows: list, lines: list[int], cmap: dict, units: dict,
+                  flips: set) -> dict[str, np.ndarray]:
+    """quantity -> values of the data rows in granlab units (N, mm), signs flipped where asked."""
+    header = [h.strip() for h in rows[0]]
     vals = {}
     for q, col in cmap.items():
         if col not in header:
@@ -97,39 +100,27 @@ def load_contacts(path: str | Path, mapping: dict | None = None, source: str | N
         if unit not in UNITS[kind]:
             raise ContactFileError(f"{src}: units.{q}: unknown unit {unit!r}; allowed: {', '.join(UNITS[kind])}")
         j = header.index(col)
-        v = np.empty(len(rows) - 1, dtype=object if kind == "id" else float)
-        for i, r in enumerate(rows[1:]):
-            tok = r[j].strip() if j < len(r) else ""
-            if kind == "id":
-                if not tok:
-                    raise ContactFileError(f"{path}: row {lines[i + 1]}, column {col!r}: empty particle id")
-                v[i] = tok
-                continue
-            try:
-                x = float(tok)
-            except ValueError:
-                raise ContactFileError(f"{path}: row {lines[i + 1]}, column {col!r}: not a number ({tok!r})") from None
-            if not np.isfinite(x):
-                raise ContactFileError(f"{path}: row {lines[i + 1]}, column {col!r}: not a finite number ({tok!r})")
-            v[i] = x
-        if kind != "id":
-            v = v * UNITS[kind][unit] * (-1.0 if q in flips else 1.0)
-        vals[q] = v
+        if kind == "id":
+            vals[q] = _column_ids(path, rows, lines, j, col)
+        else:
+            v = column_floats(path, rows, lines, j, col, ContactFileError)
+            vals[q] = v * UNITS[kind][unit] * (-1.0 if q in flips else 1.0)
+    return vals
+
+
+def _unit_normals(path: Path, vals: dict, cmap: dict, lines: list[int]) -> np.ndarray:
+    """The contact normals (N, 3), normalised; a zero normal is refused with its row."""
     n = np.stack([vals["n_x"], vals["n_y"], vals["n_z"]], axis=1)
     norm = np.linalg.norm(n, axis=1)
     if np.min(norm) <= 1e-12:
         i = int(np.argmin(norm))
         raise ContactFileError(f"{path}: row {lines[i + 1]}, columns {cmap['n_x']!r}, {cmap['n_y']!r}, {cmap['n_z']!r}: "
                                "zero contact normal; allowed: |n| > 0 (normalised on reading)")
-    n = n / norm[:, None]
-    fn = vals["f_n"]
-    if np.min(fn) < 0:
-        i = int(np.argmin(fn))
-        raise ContactFileError(f"{path}: row {lines[i + 1]}, column {cmap['f_n']!r}: f_n = {fn[i]:.6g} N is negative; "
-                               "allowed: f_n >= 0 (compression positive; use flip_sign for tension-positive files)")
-    ft = np.stack([vals["ft_x"], vals["ft_y"], vals["ft_z"]], axis=1)
-    ft = ft - np.einsum("ai,ai->a", ft, n)[:, None] * n  # onto the contact plane
-    branch = None
+    return n / norm[:, None]
+
+
+def _branch_vectors(path: Path, src: str, vals: dict, cmap: dict, lines: list[int], n: np.ndarray):
+    """The branch vectors (N, 3) [mm], each with l . n > 0, or None where the file has none."""
     if all(k in vals for k in ("l_x", "l_y", "l_z")):
         branch = np.stack([vals["l_x"], vals["l_y"], vals["l_z"]], axis=1)
         ln = np.einsum("ai,ai->a", branch, n)
@@ -138,11 +129,35 @@ def load_contacts(path: str | Path, mapping: dict | None = None, source: str | N
             raise ContactFileError(f"{path}: row {lines[i + 1]}, columns {cmap['l_x']!r}, {cmap['l_y']!r}, "
                                    f"{cmap['l_z']!r}: branch vector . normal = {ln[i]:.6g} mm; allowed: > 0 "
                                    "(n and the branch vector both from particle 1 to particle 2)")
-    elif any(k in vals for k in ("l_x", "l_y", "l_z")):
+        return branch
+    if any(k in vals for k in ("l_x", "l_y", "l_z")):
         raise ContactFileError(f"{src}: give all three branch-vector components l_x, l_y, l_z or none")
-    ids = None
-    if "id_1" in vals and "id_2" in vals:
-        ids = np.stack([vals["id_1"], vals["id_2"]], axis=1)
+    return None
+
+
+def load_contacts(path: str | Path, mapping: dict | None = None, source: str | None = None) -> tuple[ContactSet, dict]:
+    """Read a contact CSV into a ContactSet (weights 1/N).  Returns (contacts, extras) with
+    extras: branch (N, 3) [mm] or None, ids (N, 2) or None, rows (file line numbers)."""
+    path = Path(path)
+    src = source or str(path)
+    columns, units, flips = _mapping_parts(mapping or {}, src)
+    if not path.is_file():
+        raise ContactFileError(f"{path}: contact file not found")
+    rows, lines = read_csv_rows(path, ContactFileError)
+    if len(rows) < 2:
+        raise ContactFileError(f"{path}: needs a header line and at least one contact row")
+    cmap = _column_map(path, [h.strip() for h in rows[0]], columns)
+    vals = _read_columns(path, src, rows, lines, cmap, units, flips)
+    n = _unit_normals(path, vals, cmap, lines)
+    fn = vals["f_n"]
+    if np.min(fn) < 0:
+        i = int(np.argmin(fn))
+        raise ContactFileError(f"{path}: row {lines[i + 1]}, column {cmap['f_n']!r}: f_n = {fn[i]:.6g} N is negative; "
+                               "allowed: f_n >= 0 (compression positive; use flip_sign for tension-positive files)")
+    ft = np.stack([vals["ft_x"], vals["ft_y"], vals["ft_z"]], axis=1)
+    ft = ft - np.einsum("ai,ai->a", ft, n)[:, None] * n  # onto the contact plane
+    branch = _branch_vectors(path, src, vals, cmap, lines, n)
+    ids = np.stack([vals["id_1"], vals["id_2"]], axis=1) if "id_1" in vals and "id_2" in vals else None
     N = n.shape[0]
     lengths = None if branch is None else np.linalg.norm(branch, axis=1)
     cs = ContactSet(n, np.full(N, 1.0 / N), fn, ft, lengths)

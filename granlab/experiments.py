@@ -60,22 +60,45 @@ class ExperimentError(ValueError):
     """One line naming the file (and row and column where it applies)."""
 
 
+def read_csv_rows(path: Path, error: type[Exception]) -> tuple[list[list[str]], list[int]]:
+    """The rows of a CSV file that are neither blank nor comments ('#'), and their line numbers in
+    the file; a file that cannot be read as CSV raises ``error`` naming it."""
+    try:
+        with open(path, newline="") as fh:
+            rd = csv.reader(fh)
+            rows, lines = [], []
+            for r in rd:
+                if r and any(t.strip() for t in r) and not r[0].lstrip().startswith("#"):
+                    rows.append(r)
+                    lines.append(rd.line_num)
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise error(f"{path}: cannot read as CSV ({exc})") from None
+    return rows, lines
+
+
+def column_floats(path: Path, rows: list[list[str]], lines: list[int], j: int, col: str,
+                  error: type[Exception]) -> np.ndarray:
+    """Column j (named col) of the data rows ``rows[1:]`` as finite floats; a cell that is not one
+    raises ``error`` naming the file, its line and the column."""
+    vals = np.empty(len(rows) - 1)
+    for i, r in enumerate(rows[1:]):
+        tok = r[j].strip() if j < len(r) else ""
+        try:
+            vals[i] = float(tok)
+        except ValueError:
+            raise error(f"{path}: row {lines[i + 1]}, column {col!r}: not a number ({tok!r})") from None
+        if not np.isfinite(vals[i]):
+            raise error(f"{path}: row {lines[i + 1]}, column {col!r}: not a finite number ({tok!r})")
+    return vals
+
+
 def load_experiment(path: str | Path, columns: dict | None = None, units: dict | None = None,
                     flip_sign: list | None = None) -> tuple[pd.DataFrame, dict]:
     """Read an experiment CSV into granlab quantities.  Returns (data, metadata)."""
     path = Path(path)
     if not path.is_file():
         raise ExperimentError(f"{path}: experiment file not found")
-    try:
-        with open(path, newline="") as fh:
-            rd = csv.reader(fh)
-            rows, lines = [], []  # kept rows and their line numbers in the file
-            for r in rd:
-                if r and any(t.strip() for t in r) and not r[0].lstrip().startswith("#"):
-                    rows.append(r)
-                    lines.append(rd.line_num)
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ExperimentError(f"{path}: cannot read as CSV ({exc})") from None
+    rows, lines = read_csv_rows(path, ExperimentError)
     if not rows:
         raise ExperimentError(f"{path}: empty file (no header line)")
     header = [h.strip() for h in rows[0]]
@@ -103,15 +126,7 @@ def load_experiment(path: str | Path, columns: dict | None = None, units: dict |
         table = UNITS[QUANTITIES[q]]
         if unit not in table:
             raise ExperimentError(f"{path}: column {col!r}: unknown unit {unit!r} for {q}; allowed: {', '.join(table)}")
-        vals = np.empty(len(rows) - 1)
-        for i, r in enumerate(rows[1:]):
-            tok = r[j].strip() if j < len(r) else ""
-            try:
-                vals[i] = float(tok)
-            except ValueError:
-                raise ExperimentError(f"{path}: row {lines[i + 1]}, column {col!r}: not a number ({tok!r})") from None
-            if not np.isfinite(vals[i]):
-                raise ExperimentError(f"{path}: row {lines[i + 1]}, column {col!r}: not a finite number ({tok!r})")
+        vals = column_floats(path, rows, lines, j, col, ExperimentError)
         vals *= table[unit]
         if q in flips:
             vals = -vals
