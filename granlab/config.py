@@ -515,152 +515,195 @@ ADAPTIVE_RAMP_INCREMENTS = 7  # adaptive steps start at 1e-2 of the largest incr
 def run_problems(cfg: "Config") -> list[tuple[tuple, str]]:
     """Everything that would make a config fail or run away, found before it runs: one (location, message)
     per problem, for every test."""
-    out: list[tuple[tuple, str]] = []
-    names: dict[str, int] = {}
+    out = _duplicate_names(cfg)
+    for i, t in enumerate(cfg.tests):
+        start = _initial_problems(cfg, i, t, out)
+        if start is None:
+            continue
+        first = True  # start is what is known of the state at a step's start
+        for j, s in enumerate(t.steps):
+            sloc = ("tests", i, "steps", j)
+            until = getattr(s, "until", None)
+            out += _until_problems(s, sloc, start, first)
+            if isinstance(s, CyclicTriaxialStep):
+                out += _cyclic_problems(s, sloc, start, first)
+            out += _budget_problems(cfg.numerics, s, sloc, start, t.name)
+            start, first = _next_start(s, until)
+    return out
+
+
+def _duplicate_names(cfg: "Config") -> list[tuple[tuple, str]]:
+    """A test name given twice."""
+    out, names = [], {}
     for i, t in enumerate(cfg.tests):
         if t.name in names:
             out.append((("tests", i, "name"), f"test name {t.name!r} is already used by tests[{names[t.name]}]; "
                                               f"allowed: a name unique in the config"))
         names.setdefault(t.name, i)
+    return out
+
+
+def _initial_problems(cfg: "Config", i: int, t, out: list) -> dict | None:
+    """Append the problems of test i's fabric and initial state to out; return what is known of the
+    state at the start of its first step, or None where the initial state rules out checking its steps."""
     fb = cfg.effective_fabric
     rule = dirs.get_rule(cfg.numerics.rule)
     co = cfg.sand.parameters.coordination
     emax = co.c0 / co.c1 if co.c1 > 0 else math.inf
     num = cfg.numerics
-    for i, t in enumerate(cfg.tests):
-        F = fab.rotated_F(fb.a20, fb.a22, fb.b22, t.omega_deg)
-        dens = 1.0 + np.einsum("ai,ij,aj->a", rule.n, F, rule.n)
-        if np.min(dens) <= 0:
-            out.append((("fabric",), f"fabric (a20={fb.a20}, a22={fb.a22}, b22={fb.b22}) gives a "
-                                     f"non-positive contact density 1 + F:nn = {np.min(dens):.3f} (test {t.name}, "
-                                     f"rule {rule.name}); allowed: 1 + F:nn > 0 in every direction"))
-        ini = t.initial
-        iloc = ("tests", i, "initial")
-        if ini.e0 >= emax:
-            out.append((iloc + ("e0",), f"e0 = {_show(ini.e0)} gives a coordination number n_c = c0 - c1 e0 = "
-                                        f"{co.c0 - co.c1 * ini.e0:.3g} <= 0; allowed: (0, {emax:.3f}) "
-                                        f"(c0/c1 = {co.c0:g}/{co.c1:g})"))
-            continue
-        sig3 = ini.stress()[:3]
-        p0 = float(np.mean(sig3))
-        which = "p_kPa" if ini.p_kPa is not None else "sigma_kPa"
-        if p0 < num.liquefaction_p_kPa:  # the driver's own test: p below the threshold is liquefied
-            out.append((iloc + (which,), f"p = {_show(p0)} kPa is below numerics.liquefaction_p_kPa = "
-                                         f"{_show(num.liquefaction_p_kPa)} kPa: the test would start liquefied; "
-                                         f"allowed: p >= {_show(num.liquefaction_p_kPa)} kPa"))
-            continue
-        smax, smin = float(np.max(sig3)), float(np.min(sig3))
-        sin_mob = (smax - smin) / (smax + smin)
-        phi_b = peak_friction_deg(cfg.sand, ini.e0, p0)
-        sin_b = math.sin(math.radians(phi_b))
-        if sin_mob > sin_b:
-            st = _state_quantities(sig3, 0.0)
-            out.append((iloc + ("sigma_kPa",),
-                        f"[{', '.join(_show(float(s)) for s in sig3)}] kPa mobilises a friction angle of "
-                        f"{math.degrees(math.asin(sin_mob)):.1f} deg (q/p = {st['eta']:.3f}), more than the "
-                        f"{phi_b:.1f} deg the contacts carry at e0 = {_show(ini.e0)}, p = {p0:.4g} kPa "
-                        f"(tan phi_b = (tan phi_c - m)(e_c/e0)^n_b + m, paper Eqs. 6-7); allowed: "
-                        f"(sigma_max - sigma_min)/(sigma_max + sigma_min) <= sin phi_b = {sin_b:.3f}, in triaxial "
-                        f"states {-6 * sin_b / (3 + sin_b):.3f} <= q/p <= {6 * sin_b / (3 - sin_b):.3f}"))
-            continue
-        start: dict | None = _state_quantities(sig3, 0.0)  # what is known of the state at a step's start
-        first = True
-        for j, s in enumerate(t.steps):
-            sloc = ("tests", i, "steps", j)
-            until = getattr(s, "until", None)
-            if until is not None:
-                bad = until_not_applicable(s)
-                for k, why in bad.items():
-                    v = getattr(until, k)
-                    if (v is not None and k != "liquefaction") or (k == "liquefaction" and v):
-                        allowed = [x for x in Until.model_fields if x not in bad]
-                        out.append((sloc + ("until", k), f"not applicable: {why}; allowed for this step: "
-                                                         f"{', '.join(allowed)}"))
-            if start is not None and until is not None:
-                # from a known stress state every monotone quantity moves with eps_a at first; in later
-                # steps only eps_a itself is sure to (the others may soften back past their start)
-                for k, msg in wrong_side(s, start, None if first else ("eps_a",)):
-                    out.append((sloc + ("until", k), msg))
-                sr = start.get("sigma_r")
-                if isinstance(s, TriaxialStep) and _drained(s) and s.direction == "extension" and first \
-                        and s.lateral != "p" and sr is not None:
-                    if until.q_kPa is not None and until.q_kPa <= -sr:
-                        out.append((sloc + ("until", "q_kPa"),
-                                    f"q_kPa = {_show(until.q_kPa)} kPa can never be reached with sigma_r = "
-                                    f"{_show(sr)} kPa constant (sigma_a = sigma_r + q would be <= 0); allowed: "
-                                    f"(-{_show(sr)}, {_show(start['q_kPa'])}) kPa"))
-                    if until.p_kPa is not None and until.p_kPa <= 2 * sr / 3:
-                        out.append((sloc + ("until", "p_kPa"),
-                                    f"p_kPa = {_show(until.p_kPa)} kPa can never be reached with sigma_r = "
-                                    f"{_show(sr)} kPa constant (p >= 2 sigma_r/3 = {2 * sr / 3:.4g} kPa); allowed: "
-                                    f"({2 * sr / 3:.4g}, {_show(start['p_kPa'])}) kPa"))
-            if isinstance(s, CyclicTriaxialStep):
-                if s.control == "stress" and until.q_kPa is not None and abs(until.q_kPa) > s.amplitude_q_kPa:
-                    out.append((sloc + ("until", "q_kPa"), f"q_kPa = {_show(until.q_kPa)} kPa is never reached: the "
-                                                           f"cycles reverse at +-{_show(s.amplitude_q_kPa)} kPa; "
-                                                           f"allowed: |q_kPa| <= amplitude_q_kPa"))
-                if s.control == "strain" and until.eps_a is not None and abs(until.eps_a) > s.amplitude_eps_a:
-                    out.append((sloc + ("until", "eps_a"), f"eps_a = {_show(until.eps_a)} is never reached: the "
-                                                           f"cycles reverse at +-{_show(s.amplitude_eps_a)}; "
-                                                           f"allowed: |eps_a| <= amplitude_eps_a"))
-                if s.control == "strain" and until.eps_a_da is not None and until.eps_a_da > 2 * s.amplitude_eps_a:
-                    out.append((sloc + ("until", "eps_a_da"),
-                                f"eps_a_da = {_show(until.eps_a_da)} is never reached: cycles of +-"
-                                f"{_show(s.amplitude_eps_a)} have a double amplitude of {_show(2 * s.amplitude_eps_a)};"
-                                f" allowed: eps_a_da <= 2 amplitude_eps_a"))
-                sr = start.get("sigma_r") if start is not None and first else None
-                if s.control == "stress" and _drained(s) and sr is not None:
-                    if s.amplitude_q_kPa >= sr:
-                        out.append((sloc + ("amplitude_q_kPa",),
-                                    f"{_show(s.amplitude_q_kPa)} kPa can never be reached in extension with "
-                                    f"sigma_r = {_show(sr)} kPa constant (sigma_a = sigma_r - amplitude would be "
-                                    f"<= 0); allowed: (0, {_show(sr)}) kPa"))
-            # the budget: increments the step needs at least
-            need, what = None, ""
-            if isinstance(s, GeneralStep):
-                if s.increments > num.max_increments:
-                    out.append((sloc + ("increments",), f"{s.increments} increments exceed the budget of a step, "
-                                                        f"numerics.max_increments = {num.max_increments}; allowed: "
-                                                        f"[1, {num.max_increments}] (or raise max_increments, at "
-                                                        f"most {INCREMENTS_MAX})"))
-            elif isinstance(s, IsotropicStep):
-                if start is not None and start.get("p_kPa") is not None:
-                    dp = abs(s.p_kPa - start["p_kPa"])
-                    if dp == 0:
-                        out.append((sloc + ("p_kPa",), f"{_show(s.p_kPa)} kPa is the mean stress at the start of "
-                                                       f"the step; allowed: another target"))
-                    need = dp / num.d_p_kPa
-                    what = ("d_p_kPa", f"{_show(dp)} kPa of mean stress", dp)
-            elif until is not None and until.eps_a is not None and eps_a_sign(s) is not None \
-                    and start is not None and start.get("eps_a") is not None and \
-                    all(getattr(until, k) in (None, False) for k in Until.model_fields if k != "eps_a"):
-                de = abs(until.eps_a - start["eps_a"])  # eps_a alone ends the step: its increments are known
-                need = de / num.d_eps
-                what = ("d_eps", f"an axial strain of {_show(de)}", de)
-            if need is not None:
-                ramp = ADAPTIVE_RAMP_INCREMENTS if num.step_control == "adaptive" else 0
-                need += ramp
-                if need > num.max_increments:
-                    key, span, amount = what
-                    least = f"{amount / max(num.max_increments - ramp, 1):.3g}" + (" kPa" if key == "d_p_kPa" else "")
-                    out.append((("numerics", key), f"{_show(getattr(num, key))} needs {need:.3g} increments for "
-                                                   f"{span} in tests[{i}].steps[{j}] ({t.name}), more than the "
-                                                   f"budget numerics.max_increments = {num.max_increments}; allowed: "
-                                                   f"{key} >= {least} (or raise max_increments, at most "
-                                                   f"{INCREMENTS_MAX})"))
-            # what is known of the state at the start of the next step
-            first = False
-            if isinstance(s, IsotropicStep):
-                start = _state_quantities(np.full(3, s.p_kPa), None)
-                first = True  # an isotropic state is as well known as an initial one
-            elif isinstance(s, GeneralStep):
-                start = {"eps_a": s.targets.get("eps_11")}
-            elif until is not None and eps_a_sign(s) is not None and until.eps_a is not None and \
-                    all(getattr(until, k) in (None, False) for k in Until.model_fields if k != "eps_a"):
-                start = {"eps_a": until.eps_a}
-            else:
-                start = None
+    F = fab.rotated_F(fb.a20, fb.a22, fb.b22, t.omega_deg)
+    dens = 1.0 + np.einsum("ai,ij,aj->a", rule.n, F, rule.n)
+    if np.min(dens) <= 0:
+        out.append((("fabric",), f"fabric (a20={fb.a20}, a22={fb.a22}, b22={fb.b22}) gives a "
+                                 f"non-positive contact density 1 + F:nn = {np.min(dens):.3f} (test {t.name}, "
+                                 f"rule {rule.name}); allowed: 1 + F:nn > 0 in every direction"))
+    ini = t.initial
+    iloc = ("tests", i, "initial")
+    if ini.e0 >= emax:
+        out.append((iloc + ("e0",), f"e0 = {_show(ini.e0)} gives a coordination number n_c = c0 - c1 e0 = "
+                                    f"{co.c0 - co.c1 * ini.e0:.3g} <= 0; allowed: (0, {emax:.3f}) "
+                                    f"(c0/c1 = {co.c0:g}/{co.c1:g})"))
+        return None
+    sig3 = ini.stress()[:3]
+    p0 = float(np.mean(sig3))
+    which = "p_kPa" if ini.p_kPa is not None else "sigma_kPa"
+    if p0 < num.liquefaction_p_kPa:  # the driver's own test: p below the threshold is liquefied
+        out.append((iloc + (which,), f"p = {_show(p0)} kPa is below numerics.liquefaction_p_kPa = "
+                                     f"{_show(num.liquefaction_p_kPa)} kPa: the test would start liquefied; "
+                                     f"allowed: p >= {_show(num.liquefaction_p_kPa)} kPa"))
+        return None
+    smax, smin = float(np.max(sig3)), float(np.min(sig3))
+    sin_mob = (smax - smin) / (smax + smin)
+    phi_b = peak_friction_deg(cfg.sand, ini.e0, p0)
+    sin_b = math.sin(math.radians(phi_b))
+    if sin_mob > sin_b:
+        st = _state_quantities(sig3, 0.0)
+        out.append((iloc + ("sigma_kPa",),
+                    f"[{', '.join(_show(float(s)) for s in sig3)}] kPa mobilises a friction angle of "
+                    f"{math.degrees(math.asin(sin_mob)):.1f} deg (q/p = {st['eta']:.3f}), more than the "
+                    f"{phi_b:.1f} deg the contacts carry at e0 = {_show(ini.e0)}, p = {p0:.4g} kPa "
+                    f"(tan phi_b = (tan phi_c - m)(e_c/e0)^n_b + m, paper Eqs. 6-7); allowed: "
+                    f"(sigma_max - sigma_min)/(sigma_max + sigma_min) <= sin phi_b = {sin_b:.3f}, in triaxial "
+                    f"states {-6 * sin_b / (3 + sin_b):.3f} <= q/p <= {6 * sin_b / (3 - sin_b):.3f}"))
+        return None
+    return _state_quantities(sig3, 0.0)
+
+
+def _until_problems(s, sloc: tuple, start: dict | None, first: bool) -> list[tuple[tuple, str]]:
+    """Targets of a step that do not apply to its kind, or that lie on the wrong side of its start."""
+    out = []
+    until = getattr(s, "until", None)
+    if until is not None:
+        bad = until_not_applicable(s)
+        for k, why in bad.items():
+            v = getattr(until, k)
+            if (v is not None and k != "liquefaction") or (k == "liquefaction" and v):
+                allowed = [x for x in Until.model_fields if x not in bad]
+                out.append((sloc + ("until", k), f"not applicable: {why}; allowed for this step: "
+                                                 f"{', '.join(allowed)}"))
+    if start is not None and until is not None:
+        # from a known stress state every monotone quantity moves with eps_a at first; in later
+        # steps only eps_a itself is sure to (the others may soften back past their start)
+        for k, msg in wrong_side(s, start, None if first else ("eps_a",)):
+            out.append((sloc + ("until", k), msg))
+        sr = start.get("sigma_r")
+        if isinstance(s, TriaxialStep) and _drained(s) and s.direction == "extension" and first \
+                and s.lateral != "p" and sr is not None:
+            if until.q_kPa is not None and until.q_kPa <= -sr:
+                out.append((sloc + ("until", "q_kPa"),
+                            f"q_kPa = {_show(until.q_kPa)} kPa can never be reached with sigma_r = "
+                            f"{_show(sr)} kPa constant (sigma_a = sigma_r + q would be <= 0); allowed: "
+                            f"(-{_show(sr)}, {_show(start['q_kPa'])}) kPa"))
+            if until.p_kPa is not None and until.p_kPa <= 2 * sr / 3:
+                out.append((sloc + ("until", "p_kPa"),
+                            f"p_kPa = {_show(until.p_kPa)} kPa can never be reached with sigma_r = "
+                            f"{_show(sr)} kPa constant (p >= 2 sigma_r/3 = {2 * sr / 3:.4g} kPa); allowed: "
+                            f"({2 * sr / 3:.4g}, {_show(start['p_kPa'])}) kPa"))
     return out
+
+
+def _cyclic_problems(s: "CyclicTriaxialStep", sloc: tuple, start: dict | None,
+                     first: bool) -> list[tuple[tuple, str]]:
+    """Targets a cyclic step never reaches within its amplitude, and a drained amplitude beyond sigma_r."""
+    out = []
+    until = s.until
+    if s.control == "stress" and until.q_kPa is not None and abs(until.q_kPa) > s.amplitude_q_kPa:
+        out.append((sloc + ("until", "q_kPa"), f"q_kPa = {_show(until.q_kPa)} kPa is never reached: the "
+                                               f"cycles reverse at +-{_show(s.amplitude_q_kPa)} kPa; "
+                                               f"allowed: |q_kPa| <= amplitude_q_kPa"))
+    if s.control == "strain" and until.eps_a is not None and abs(until.eps_a) > s.amplitude_eps_a:
+        out.append((sloc + ("until", "eps_a"), f"eps_a = {_show(until.eps_a)} is never reached: the "
+                                               f"cycles reverse at +-{_show(s.amplitude_eps_a)}; "
+                                               f"allowed: |eps_a| <= amplitude_eps_a"))
+    if s.control == "strain" and until.eps_a_da is not None and until.eps_a_da > 2 * s.amplitude_eps_a:
+        out.append((sloc + ("until", "eps_a_da"),
+                    f"eps_a_da = {_show(until.eps_a_da)} is never reached: cycles of +-"
+                    f"{_show(s.amplitude_eps_a)} have a double amplitude of {_show(2 * s.amplitude_eps_a)};"
+                    f" allowed: eps_a_da <= 2 amplitude_eps_a"))
+    sr = start.get("sigma_r") if start is not None and first else None
+    if s.control == "stress" and _drained(s) and sr is not None:
+        if s.amplitude_q_kPa >= sr:
+            out.append((sloc + ("amplitude_q_kPa",),
+                        f"{_show(s.amplitude_q_kPa)} kPa can never be reached in extension with "
+                        f"sigma_r = {_show(sr)} kPa constant (sigma_a = sigma_r - amplitude would be "
+                        f"<= 0); allowed: (0, {_show(sr)}) kPa"))
+    return out
+
+
+def _eps_a_alone(s, until) -> bool:
+    """The step ends on eps_a alone, in a kind that drives eps_a (so its end strain is known)."""
+    return until is not None and until.eps_a is not None and eps_a_sign(s) is not None and \
+        all(getattr(until, k) in (None, False) for k in Until.model_fields if k != "eps_a")
+
+
+def _budget_problems(num: "Numerics", s, sloc: tuple, start: dict | None, name: str) -> list[tuple[tuple, str]]:
+    """A step that needs more increments than numerics.max_increments, at least."""
+    out = []
+    until = getattr(s, "until", None)
+    i, j = sloc[1], sloc[3]
+    need, what = None, ""
+    if isinstance(s, GeneralStep):
+        if s.increments > num.max_increments:
+            out.append((sloc + ("increments",), f"{s.increments} increments exceed the budget of a step, "
+                                                f"numerics.max_increments = {num.max_increments}; allowed: "
+                                                f"[1, {num.max_increments}] (or raise max_increments, at "
+                                                f"most {INCREMENTS_MAX})"))
+    elif isinstance(s, IsotropicStep):
+        if start is not None and start.get("p_kPa") is not None:
+            dp = abs(s.p_kPa - start["p_kPa"])
+            if dp == 0:
+                out.append((sloc + ("p_kPa",), f"{_show(s.p_kPa)} kPa is the mean stress at the start of "
+                                               f"the step; allowed: another target"))
+            need = dp / num.d_p_kPa
+            what = ("d_p_kPa", f"{_show(dp)} kPa of mean stress", dp)
+    elif _eps_a_alone(s, until) and start is not None and start.get("eps_a") is not None:
+        de = abs(until.eps_a - start["eps_a"])  # eps_a alone ends the step: its increments are known
+        need = de / num.d_eps
+        what = ("d_eps", f"an axial strain of {_show(de)}", de)
+    if need is not None:
+        ramp = ADAPTIVE_RAMP_INCREMENTS if num.step_control == "adaptive" else 0
+        need += ramp
+        if need > num.max_increments:
+            key, span, amount = what
+            least = f"{amount / max(num.max_increments - ramp, 1):.3g}" + (" kPa" if key == "d_p_kPa" else "")
+            out.append((("numerics", key), f"{_show(getattr(num, key))} needs {need:.3g} increments for "
+                                           f"{span} in tests[{i}].steps[{j}] ({name}), more than the "
+                                           f"budget numerics.max_increments = {num.max_increments}; allowed: "
+                                           f"{key} >= {least} (or raise max_increments, at most "
+                                           f"{INCREMENTS_MAX})"))
+    return out
+
+
+def _next_start(s, until) -> tuple[dict | None, bool]:
+    """(what is known of the state at the start of the next step, whether it is as well known as an
+    initial state)."""
+    if isinstance(s, IsotropicStep):
+        return _state_quantities(np.full(3, s.p_kPa), None), True
+    if isinstance(s, GeneralStep):
+        return {"eps_a": s.targets.get("eps_11")}, False
+    if _eps_a_alone(s, until):
+        return {"eps_a": until.eps_a}, False
+    return None, False
 
 
 # ------------------------------------------------------------------------ loading
