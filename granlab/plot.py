@@ -572,122 +572,135 @@ def _mark_nl(ax, s, c, name, handles, labels, ls=":"):
 
 def cyclic_figures(title: str, summary: dict, data: dict[str, pd.DataFrame], exps: dict[str, pd.DataFrame],
                    loose: dict[str, pd.DataFrame] | None = None) -> dict:
-    figs = {}
+    """name -> Figure of the cyclic tests: r_u and double amplitude against N, q-p' paths and q-eps_a
+    loops beside their measured tests, and an overview row per test (up to 4 tests); loose: measured
+    cyclic files of no test (granlab plot --experiments)."""
     names = list(data)
     series = {n: cyclic_series(summary, n, data[n]) for n in names}
     mseries = {n: cyclic_series(summary, n, exps[n], measured=True) for n in names
                if n in exps and _has(exps[n], "eps_a")}
-    for n, e in (loose or {}).items():
-        mseries[n] = cyclic_series(summary, n, e, measured=True)
-    measured_of = {n: n for n in names if n in mseries}
-
-    # r_u at the end of each cycle, and double amplitude, against N
+    loose_series = {n: cyclic_series(summary, n, e, measured=True) for n, e in (loose or {}).items()}
+    mseries.update(loose_series)
+    measured = {n: mseries[n] for n in names if n in mseries}
+    figs = {}
     for fname, key_k, key_v, ylab, thr in (("cyclic_ru_N", "k_ru", "ru_end", "ru", RU_LIQUEFIED),
                                            ("cyclic_eps_da_N", "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
-        fig, ax = subplots(figsize=(8.6, 4.0), layout="constrained")
-        fig.suptitle(title, fontsize=10)
-        handles, labels = [], []
-        for i, n in enumerate(names):
-            c, mk = COLORS[i % len(COLORS)], MARKERS[i % len(MARKERS)]
-            s = series[n]
-            if fname == "cyclic_ru_N":
-                if s["ru"] is None:
-                    continue
-                ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35, zorder=1, label=f"_{n} trace")
-            ln = ax.plot(s[key_k], _scale(ylab, s[key_v]), "-", marker=mk, ms=4, color=c, lw=1.5, zorder=2,
-                         label=n)[0]
-            hs = [ln]
-            if n in measured_of:
-                m = mseries[n]
-                if len(m[key_k]):
-                    hs.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker=mk, ms=5, mfc="white",
-                                      mec=c, mew=1.1, color=c, zorder=3, label=f"{n} (measured)")[0])
-            handles.append(tuple(hs) if len(hs) > 1 else ln)
-            labels.append(n + (" (line: simulation, markers: measured)" if len(hs) > 1 else ""))
-            _mark_nl(ax, s, c, n, handles, labels)
-            if n in measured_of:
-                _mark_nl(ax, mseries[n], c, f"{n} measured", handles, labels, ls="-.")
-        for k, (n, m) in enumerate((loose or {}).items()):
-            if len(m[key_k]):
-                handles.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker="x", color="0.35",
-                                       label=f"{n} (measured)")[0])
-                labels.append(f"{n} (measured)")
-        handles.append(ax.axhline(_scale(ylab, thr), color="k", ls="--", lw=0.8, zorder=1, label="_criterion"))
-        labels.append(f"criterion: {'r_u' if ylab == 'ru' else 'ε_a,DA'} = "
-                      f"{thr:g}" + ("" if ylab == "ru" else f" ({100 * thr:g} %)"))
-        ax.set_xlim(left=0)
-        if ylab == "ru":
-            ax.set_ylim(min(0.0, ax.get_ylim()[0]), max(1.05, ax.get_ylim()[1]))
-        else:
-            ax.set_ylim(bottom=0)
-        _label(ax, "cycle", ylab)
-        ax.set_title(("r_u at the end of each cycle (q back at 0); faint: r_u during the cycles"
-                      if fname == "cyclic_ru_N" else "double-amplitude axial strain of each cycle")
-                     + "\n" + CRITERION, fontsize=8)
-        _legend_right(ax, handles, labels)
-        figs[fname] = fig
-
-    # q-p' paths and q-eps_a loops: one row per test, the measured test beside it
+        figs[fname] = _cyclic_against_n(title, series, measured, loose_series, key_k, key_v, ylab, thr)
     for fname, x in (("cyclic_q_p", "p_kPa"), ("cyclic_q_eps_a", "eps_a")):
-        ncols = 2 if measured_of else 1
-        fig, axes = subplots(len(names), ncols, figsize=(4.6 * ncols + 0.4, 3.4 * len(names) + 0.5),
-                                 squeeze=False, layout="constrained")
-        fig.suptitle(title, fontsize=10)
-        for i, n in enumerate(names):
-            c = COLORS[i % len(COLORS)]
-            a = axes[i][0]
-            a.plot(_scale(x, data[n][x]), data[n]["q_kPa"], "-", color=c, lw=1.0, label=n)
-            a.set_title(f"{n}: simulation", fontsize=9)
-            _label(a, x, "q_kPa")
-            if ncols == 2:
-                b = axes[i][1]
-                if n in measured_of:
-                    e = exps[n]
-                    b.plot(_scale(x, e[x]), e["q_kPa"], "-", color=c, lw=0.8, label=f"{n} (measured)")
-                    b.set_title(f"{n}: measured", fontsize=9)
-                    _label(b, x, "q_kPa")
-                    b.sharex(a)
-                    b.sharey(a)
-                else:
-                    b.set_visible(False)
-        figs[fname] = fig
-
-    # one overview row per test (gallery): loops, path, r_u and double amplitude against N
+        figs[fname] = _cyclic_paths(title, data, exps, measured, x)
     if len(names) <= 4:
-        fig, axes = subplots(len(names), 4, figsize=(16, 3.4 * len(names) + 0.5), squeeze=False,
-                                 layout="constrained")
-        fig.suptitle(title, fontsize=10)
-        for i, n in enumerate(names):
-            c, s, d = COLORS[i % len(COLORS)], series[n], data[n]
-            a = axes[i]
-            a[0].plot(_scale("eps_a", d["eps_a"]), d["q_kPa"], "-", color=c, lw=1.0)
-            _label(a[0], "eps_a", "q_kPa")
-            a[0].set_title(f"{n}: q-ε_a loops", fontsize=9)
-            a[1].plot(d["p_kPa"], d["q_kPa"], "-", color=c, lw=1.0)
-            _label(a[1], "p_kPa", "q_kPa")
-            a[1].set_title("effective stress path", fontsize=9)
-            for ax, kk, vv, y, thr in ((a[2], "k_ru", "ru_end", "ru", RU_LIQUEFIED),
-                                       (a[3], "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
-                if y == "ru" and s["ru"] is not None:
-                    ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35)
-                ax.plot(s[kk], _scale(y, s[vv]), "-o", color=c, ms=3.5, lw=1.4, label="simulation")
-                if n in measured_of and len(mseries[n][kk]):
-                    ax.plot(mseries[n][kk], _scale(y, mseries[n][vv]), ls="None", marker="s", ms=4.5, mfc="white",
-                            mec=c, color=c, zorder=3, label="measured")
-                ax.axhline(_scale(y, thr), color="k", ls="--", lw=0.8)
-                if s["N_L"] is not None:
-                    ax.axvline(s["N_L"], color=c, ls=":", lw=1.2)
-                ax.set_xlim(left=0)
-                ax.set_ylim(bottom=0)
-                _label(ax, "cycle", y)
-            nl = (f"N_L = {s['N_L']:.1f} ({s['criterion']})" if s["N_L"] is not None
-                  else f"no liquefaction by N = {s['N'].max():.1f}")
-            mtxt = "; squares: measured" if n in measured_of else ""
-            a[2].set_title(f"r_u at the end of each cycle{mtxt}\n{nl}", fontsize=8)
-            a[3].set_title(f"double amplitude per cycle{mtxt}\ncriteria: r_u ≥ {RU_LIQUEFIED:g} or "
-                           f"ε_a,DA ≥ {100 * DA_LIQUEFIED:g} %", fontsize=8)
-        figs["cyclic_overview"] = fig
+        figs["cyclic_overview"] = _cyclic_overview(title, data, series, measured)
     return figs
+
+
+def _cyclic_against_n(title, series, measured, loose_series, key_k, key_v, ylab, thr):
+    """r_u at the end of each cycle (ylab 'ru') or the double amplitude per cycle ('eps_a_da')
+    against N, every test in one panel with its N_L, the criterion thr as a line."""
+    fig, ax = subplots(figsize=(8.6, 4.0), layout="constrained")
+    fig.suptitle(title, fontsize=10)
+    handles, labels = [], []
+    for i, (n, s) in enumerate(series.items()):
+        c, mk = COLORS[i % len(COLORS)], MARKERS[i % len(MARKERS)]
+        if ylab == "ru":
+            if s["ru"] is None:
+                continue
+            ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35, zorder=1, label=f"_{n} trace")
+        ln = ax.plot(s[key_k], _scale(ylab, s[key_v]), "-", marker=mk, ms=4, color=c, lw=1.5, zorder=2,
+                     label=n)[0]
+        hs = [ln]
+        if n in measured:
+            m = measured[n]
+            if len(m[key_k]):
+                hs.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker=mk, ms=5, mfc="white",
+                                  mec=c, mew=1.1, color=c, zorder=3, label=f"{n} (measured)")[0])
+        handles.append(tuple(hs) if len(hs) > 1 else ln)
+        labels.append(n + (" (line: simulation, markers: measured)" if len(hs) > 1 else ""))
+        _mark_nl(ax, s, c, n, handles, labels)
+        if n in measured:
+            _mark_nl(ax, measured[n], c, f"{n} measured", handles, labels, ls="-.")
+    for n, m in loose_series.items():
+        if len(m[key_k]):
+            handles.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker="x", color="0.35",
+                                   label=f"{n} (measured)")[0])
+            labels.append(f"{n} (measured)")
+    handles.append(ax.axhline(_scale(ylab, thr), color="k", ls="--", lw=0.8, zorder=1, label="_criterion"))
+    labels.append(f"criterion: {'r_u' if ylab == 'ru' else 'ε_a,DA'} = "
+                  f"{thr:g}" + ("" if ylab == "ru" else f" ({100 * thr:g} %)"))
+    ax.set_xlim(left=0)
+    if ylab == "ru":
+        ax.set_ylim(min(0.0, ax.get_ylim()[0]), max(1.05, ax.get_ylim()[1]))
+    else:
+        ax.set_ylim(bottom=0)
+    _label(ax, "cycle", ylab)
+    ax.set_title(("r_u at the end of each cycle (q back at 0); faint: r_u during the cycles"
+                  if ylab == "ru" else "double-amplitude axial strain of each cycle") + "\n" + CRITERION, fontsize=8)
+    _legend_right(ax, handles, labels)
+    return fig
+
+
+def _cyclic_paths(title, data, exps, measured, x):
+    """q against x (p_kPa: stress paths, eps_a: loops), one row per test, its measured test beside it."""
+    names = list(data)
+    ncols = 2 if measured else 1
+    fig, axes = subplots(len(names), ncols, figsize=(4.6 * ncols + 0.4, 3.4 * len(names) + 0.5),
+                         squeeze=False, layout="constrained")
+    fig.suptitle(title, fontsize=10)
+    for i, n in enumerate(names):
+        c = COLORS[i % len(COLORS)]
+        a = axes[i][0]
+        a.plot(_scale(x, data[n][x]), data[n]["q_kPa"], "-", color=c, lw=1.0, label=n)
+        a.set_title(f"{n}: simulation", fontsize=9)
+        _label(a, x, "q_kPa")
+        if ncols == 2:
+            b = axes[i][1]
+            if n in measured:
+                e = exps[n]
+                b.plot(_scale(x, e[x]), e["q_kPa"], "-", color=c, lw=0.8, label=f"{n} (measured)")
+                b.set_title(f"{n}: measured", fontsize=9)
+                _label(b, x, "q_kPa")
+                b.sharex(a)
+                b.sharey(a)
+            else:
+                b.set_visible(False)
+    return fig
+
+
+def _cyclic_overview(title, data, series, measured):
+    """One row per test (gallery): q-eps_a loops, stress path, r_u and double amplitude against N."""
+    names = list(data)
+    fig, axes = subplots(len(names), 4, figsize=(16, 3.4 * len(names) + 0.5), squeeze=False,
+                         layout="constrained")
+    fig.suptitle(title, fontsize=10)
+    for i, n in enumerate(names):
+        c, s, d = COLORS[i % len(COLORS)], series[n], data[n]
+        a = axes[i]
+        a[0].plot(_scale("eps_a", d["eps_a"]), d["q_kPa"], "-", color=c, lw=1.0)
+        _label(a[0], "eps_a", "q_kPa")
+        a[0].set_title(f"{n}: q-ε_a loops", fontsize=9)
+        a[1].plot(d["p_kPa"], d["q_kPa"], "-", color=c, lw=1.0)
+        _label(a[1], "p_kPa", "q_kPa")
+        a[1].set_title("effective stress path", fontsize=9)
+        for ax, kk, vv, y, thr in ((a[2], "k_ru", "ru_end", "ru", RU_LIQUEFIED),
+                                   (a[3], "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
+            if y == "ru" and s["ru"] is not None:
+                ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35)
+            ax.plot(s[kk], _scale(y, s[vv]), "-o", color=c, ms=3.5, lw=1.4, label="simulation")
+            if n in measured and len(measured[n][kk]):
+                ax.plot(measured[n][kk], _scale(y, measured[n][vv]), ls="None", marker="s", ms=4.5, mfc="white",
+                        mec=c, color=c, zorder=3, label="measured")
+            ax.axhline(_scale(y, thr), color="k", ls="--", lw=0.8)
+            if s["N_L"] is not None:
+                ax.axvline(s["N_L"], color=c, ls=":", lw=1.2)
+            ax.set_xlim(left=0)
+            ax.set_ylim(bottom=0)
+            _label(ax, "cycle", y)
+        nl = (f"N_L = {s['N_L']:.1f} ({s['criterion']})" if s["N_L"] is not None
+              else f"no liquefaction by N = {s['N'].max():.1f}")
+        mtxt = "; squares: measured" if n in measured else ""
+        a[2].set_title(f"r_u at the end of each cycle{mtxt}\n{nl}", fontsize=8)
+        a[3].set_title(f"double amplitude per cycle{mtxt}\ncriteria: r_u ≥ {RU_LIQUEFIED:g} or "
+                       f"ε_a,DA ≥ {100 * DA_LIQUEFIED:g} %", fontsize=8)
+    return fig
 
 
 def save(figs: dict, out: Path, pdf: bool = False, dpi: int = 130) -> list[Path]:

@@ -242,6 +242,23 @@ def test_cyclic_figures_mark_nl_and_set_the_measured_test_beside():
             plt.close(f)
 
 
+
+def test_cyclic_figures_draw_a_measured_file_of_no_test():
+    """granlab plot --experiments with a cyclic file that belongs to no test: its r_u at the
+    end of each of its own cycles are markers in the r_u-N figure (r_u read at N = 1, 2, ...)."""
+    N, df = _sine_test(n_cycles=12.0)
+    step = {"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress", "amplitude_q_kPa": 20.0}
+    summary = {"config": {"title": "cyc", "tests": [{"name": "c", "steps": [step]}]},
+               "tests": [{"name": "c", "status": "completed"}]}
+    meas = pd.read_csv(SJT01)
+    figs = P.programme_figures(summary, {"c": df}, {"SJT-01": meas})
+    ax = figs["cyclic_ru_N"].axes[0]
+    mk = [x for x in ax.get_lines() if x.get_label() == "SJT-01 (measured)"][0]
+    k = np.arange(1, int(meas["cycle"].max()) + 1)
+    assert np.allclose(mk.get_xdata(), k)
+    assert np.allclose(mk.get_ydata(), np.interp(k, meas["cycle"], meas["ru"]))
+    assert "SJT-01 (measured)" in [t.get_text() for t in ax.get_legend().get_texts()]
+
 def test_figures_leave_the_users_backend_alone(tmp_path):
     """In a fresh interpreter whose user chose the SVG backend: importing the figure modules,
     drawing a cyclic programme and a fabric figure and saving them as PNG keeps that backend,
