@@ -1,5 +1,5 @@
 # Dense and loose Hostun sand, drained triaxial compression at p0 = 100 kPa, read through the
-# fabric and anisotropy diagnostics of docs/anisotropy.md (model.md section 7):
+# fabric and anisotropy diagnostics of docs/anisotropy.md (docs/model.md section 7):
 #   granlab run configs/anisotropy_example.yaml
 # writes per-step a_c, a_n, a_t, q/p and its stress-force-fabric estimate, K, phi_K, psi, sliding
 # and strong fractions in each CSV, and under figures/: rose diagrams at eps_a = 0, 1, 10 %,

@@ -1,4 +1,4 @@
-"""``granlab fabric``: fabric and anisotropy measures of a DEM contact list (model.md section 7)."""
+"""``granlab fabric``: fabric and anisotropy measures of a DEM contact list (docs/model.md section 7)."""
 
 from __future__ import annotations
 

@@ -74,7 +74,7 @@ class Fabric(_Strict):
 
 
 class SandParameters(_Strict):
-    """The contact-law and critical-state parameters (model.md section 5)."""
+    """The contact-law and critical-state parameters (docs/model.md section 5)."""
 
     kn0_N_per_mm: Num = Field(gt=0, le=1e7, description="k_n0: normal contact stiffness at f_ref [N/mm], range (0, 1e7]; paper Table 2")
     ne: Num = Field(ge=0, lt=1, description="n_e: exponent of the normal stiffness law [-], range [0, 1); paper Table 2")
@@ -323,7 +323,7 @@ class ExperimentRef(_Strict):
 
 
 class AnisotropyDiagnostics(_Strict):
-    """Per-step fabric and anisotropy measures (model.md section 7, docs/anisotropy.md)."""
+    """Per-step fabric and anisotropy measures (docs/model.md section 7, docs/anisotropy.md)."""
 
     kind: Literal["anisotropy"] = "anisotropy"
     K_c_alpha: Num = Field(0.41, gt=0, le=1e3, description="K_c = alpha p'^zeta (p' in kPa): alpha [-], range (0, 1e3], seed 001 Eq. 10")

@@ -40,6 +40,7 @@ class ContactFileError(ValueError):
 
 
 def load_mapping(path: str | Path) -> dict:
+    """A contact-file mapping (YAML with columns, units, flip_sign), checked for its keys."""
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())

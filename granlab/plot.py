@@ -85,6 +85,7 @@ def release(fig) -> None:
 
 # ------------------------------------------------------------------ loading
 def load_results(result_dir: str | Path) -> tuple[dict, dict[str, pd.DataFrame]]:
+    """(summary.json as a dict, test name -> its CSV as a DataFrame) of a folder written by granlab run."""
     result_dir = Path(result_dir)
     summary = json.loads((result_dir / "summary.json").read_text())
     data = {t["name"]: pd.read_csv(result_dir / t["csv"], comment="#") for t in summary["tests"]}
@@ -92,6 +93,8 @@ def load_results(result_dir: str | Path) -> tuple[dict, dict[str, pd.DataFrame]]
 
 
 def load_experiments(summary: dict, extra: list[Path] | None = None) -> dict[str, pd.DataFrame]:
+    """name -> measurement in granlab units: the experiment each test of the run names (with its mapping),
+    and the extra files by file stem (granlab plot --experiments)."""
     exps = {}
     for t in summary["tests"]:
         if t.get("experiment"):
@@ -152,6 +155,7 @@ def panel_ranges(frames, x: str, y: str, xlog: bool = False) -> tuple[float, flo
 
 
 def test_config(summary: dict, name: str) -> dict:
+    """The config of test ``name`` as recorded in summary.json ({} where it is not there)."""
     for t in summary.get("config", {}).get("tests", []) or []:
         if t.get("name") == name:
             return t
@@ -704,6 +708,8 @@ def _cyclic_overview(title, data, series, measured):
 
 
 def save(figs: dict, out: Path, pdf: bool = False, dpi: int = 130) -> list[Path]:
+    """Write each figure as out/NAME.png (dpi: pixels per inch), and as NAME.pdf with pdf; returns the
+    paths written."""
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for name, fig in figs.items():

@@ -101,6 +101,7 @@ def _fmt(v, fmt):
 
 
 def nrmse_keys(summary: dict) -> list[str]:
+    """The quantities with an NRMSE in any test of the run, in the report's column order."""
     have = {k for t in summary.get("tests", []) for k in (t.get("nrmse") or {})}
     return [k for k in NRMSE_ORDER if k in have] + sorted(have - set(NRMSE_ORDER))
 

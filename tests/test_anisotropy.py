@@ -1,4 +1,4 @@
-"""Fabric and anisotropy diagnostics (granlab.analysis.anisotropy, model.md section 7).
+"""Fabric and anisotropy diagnostics (granlab.analysis.anisotropy, docs/model.md section 7).
 
 Independent references: sampling theory (a derived standard error, checked against the spread
 over seeds), closed forms of the stress-force-fabric relation (exact where the theory is exact,

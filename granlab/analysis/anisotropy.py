@@ -1,4 +1,4 @@
-"""Fabric and anisotropy measures of a contact set (model.md section 7; seeds 001 and 002).
+"""Fabric and anisotropy measures of a contact set (docs/model.md section 7; seeds 001 and 002).
 
 One set of definitions serves the model (per-direction contacts of a quadrature rule) and
 DEM contact lists.  A contact set is
@@ -68,10 +68,12 @@ class AnisotropyError(ValueError):
 
 # ------------------------------------------------------------------ tensor helpers
 def dev(T: np.ndarray) -> np.ndarray:
+    """The deviator T - tr(T)/3 I of a 3x3 tensor."""
     return T - np.trace(T) / 3.0 * I3
 
 
 def sym(T: np.ndarray) -> np.ndarray:
+    """The symmetric part (T + T^T)/2 of a 3x3 tensor."""
     return 0.5 * (T + T.T)
 
 
@@ -110,6 +112,7 @@ def signed(T: np.ndarray, ref: np.ndarray | None) -> float:
 
 # ------------------------------------------------------------------ the definitions
 def normalised_weights(w: np.ndarray) -> np.ndarray:
+    """Contact weights scaled to sum 1; weights that are not finite, negative or all zero are refused."""
     w = np.asarray(w, dtype=float)
     if w.ndim != 1 or w.size == 0 or np.any(~np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
         raise AnisotropyError("contact weights must be finite, non-negative and not all zero")
@@ -190,6 +193,7 @@ def strong_mask(fn: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 
 def weight_fraction(w: np.ndarray, mask: np.ndarray) -> float:
+    """The fraction [-] of the total weight carried by the contacts of mask."""
     w = normalised_weights(w)
     return float(np.sum(w[np.asarray(mask, dtype=bool)]))
 
@@ -203,6 +207,8 @@ def stress_from_contacts(fn, ft, n, branch, volume_mm3: float) -> np.ndarray:
 # ------------------------------------------------------------------ the whole set
 @dataclass(frozen=True)
 class ContactSet:
+    """Contacts to measure: unit normals n (N, 3), weights w (N,), normal forces fn (N,) [N], tangential
+    forces ft (N, 3) [N], branch lengths l [mm] (per contact, one value, or None)."""
     n: np.ndarray
     w: np.ndarray
     fn: np.ndarray
@@ -212,6 +218,7 @@ class ContactSet:
     sliding: np.ndarray | None = None  # bool mask of sliding contacts, where known
 
     def subset(self, mask: np.ndarray) -> "ContactSet":
+        """The contacts selected by a boolean mask (weights not renormalised)."""
         mask = np.asarray(mask, dtype=bool)
         l = self.l if self.l is None or np.ndim(self.l) == 0 else np.asarray(self.l)[mask]
         return ContactSet(self.n[mask], self.w[mask], self.fn[mask], self.ft[mask], l,
@@ -221,7 +228,7 @@ class ContactSet:
 
 def analyse(cs: ContactSet, sigma_kPa=None, e: float | None = None, e_c: float | None = None,
             kc_alpha: float = KC_ALPHA, kc_zeta: float = KC_ZETA) -> dict:
-    """Every measure of model.md section 7 for one contact set.
+    """Every measure of docs/model.md section 7 for one contact set.
 
     sigma_kPa: the stress to compare with and to sign against (Voigt or 3x3, kPa); e, e_c:
     void ratio and critical void ratio for psi.  Returns tensors (phi, F, a_n_tensor, ...) and

@@ -87,6 +87,7 @@ def configured_end(test) -> float | None:
 
 
 def simulated_column(sim: pd.DataFrame, name: str) -> np.ndarray | None:
+    """The simulated quantity ``name`` (sigma_ratio = sigma_1/sigma_3 derived), or None where the run lacks it."""
     if name in sim:
         return sim[name].to_numpy(float)
     if name == "sigma_ratio" and {"sigma_1_kPa", "sigma_3_kPa"} <= set(sim):

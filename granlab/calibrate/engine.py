@@ -51,6 +51,8 @@ class _Randn:
 
 @dataclass
 class State:
+    """Where a calibration stands: the CMA-ES strategy, restart and generation counts, every evaluation and
+    generation so far, the elapsed time [s] and, once finished, why it stopped (pickled in the checkpoint)."""
     es: cma.CMAEvolutionStrategy
     restart: int = 0
     generation: int = 0          # generations completed, all restarts together
@@ -72,12 +74,16 @@ def problem_key(problem: Problem) -> str:
 
 
 def population(problem: Problem, restart: int = 0) -> int:
+    """Candidates per generation: the configured population (default 4 + 3 ln n for n free parameters),
+    doubled at each IPOP restart."""
     n = len(problem.params)
     base = problem.spec.optimizer.population or int(4 + 3 * math.log(n))
     return base * 2 ** restart
 
 
 def new_strategy(problem: Problem, restart: int) -> cma.CMAEvolutionStrategy:
+    """A CMA-ES strategy on the unit cube of the free parameters: from the configured start at restart 0,
+    from a seeded random point at later restarts; its random numbers from the seed alone."""
     opt = problem.spec.optimizer
     n = len(problem.params)
     if restart == 0:
@@ -91,6 +97,7 @@ def new_strategy(problem: Problem, restart: int) -> cma.CMAEvolutionStrategy:
 
 
 def new_state(problem: Problem) -> State:
+    """The state of a calibration that has not started."""
     return State(es=new_strategy(problem, 0))
 
 
@@ -109,6 +116,8 @@ def save_checkpoint(problem: Problem, state: State, out: Path) -> Path:
 
 
 def load_checkpoint(problem: Problem, out: Path) -> State:
+    """The state saved in out/checkpoint.pkl, refused where it was written for another calibration (only
+    the budget may change)."""
     path = out / CHECKPOINT
     if not path.is_file():
         raise CheckpointError(f"{path}: no checkpoint to resume (run without --resume first)")

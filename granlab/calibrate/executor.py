@@ -25,9 +25,11 @@ class Executor:
     label = "executor"
 
     def map(self, items: list) -> list[dict]:  # pragma: no cover - interface
+        """The evaluation of each candidate (unit-cube vectors), in the order given."""
         raise NotImplementedError
 
     def close(self, cancel: bool = False) -> None:
+        """Release the workers; cancel: drop evaluations not yet started."""
         pass
 
     def __enter__(self):
@@ -45,6 +47,7 @@ class SerialExecutor(Executor):
         self.label = "1 worker (in-process)"
 
     def map(self, items):
+        """Each candidate evaluated here, one after the other."""
         return [evaluate(self.problem, x) for x in items]
 
 
@@ -75,10 +78,12 @@ class ProcessExecutor(Executor):
                                         initializer=_init_worker, initargs=(problem,))
 
     def map(self, items):
+        """Each candidate evaluated in a worker process; results in the order given."""
         futures = [self.pool.submit(_evaluate_in_worker, x) for x in items]
         return [f.result() for f in futures]
 
     def close(self, cancel=False):
+        """Shut the pool down, waiting for running evaluations unless cancel."""
         self.pool.shutdown(wait=not cancel, cancel_futures=cancel)
 
 
@@ -98,14 +103,18 @@ class DaskExecutor(Executor):
         [self._problem] = self.client.scatter([problem], broadcast=True, hash=False)
 
     def map(self, items):
+        """Each candidate submitted to the scheduler; results in the order given."""
         futures = [self.client.submit(evaluate, self._problem, x, pure=False) for x in items]
         return self.client.gather(futures)  # a list in submission order
 
     def close(self, cancel=False):
+        """Disconnect from the scheduler (its workers keep running)."""
         self.client.close()
 
 
 def make_executor(problem: Problem, workers: int = 1, scheduler: str | None = None) -> Executor:
+    """The executor asked for: a Dask scheduler's workers (scheduler address), local processes (workers > 1)
+    or this process."""
     if scheduler:
         return DaskExecutor(problem, scheduler)
     if workers <= 1:

@@ -22,6 +22,8 @@ class Interrupted(Exception):
 
 @dataclass
 class Outcome:
+    """The result of a calibration: its problem, final state, best evaluation (None where none
+    succeeded) and output folder."""
     problem: Problem
     state: E.State
     best: dict | None
@@ -29,6 +31,7 @@ class Outcome:
 
 
 def write_outputs(problem: Problem, state: E.State, out: Path, final: bool) -> None:
+    """Write the history, generations, best sets and best sand into out; final: also convergence.png."""
     O.write_history(problem, state.history, out)
     O.write_generations(state.generations, out)
     best = O.best_row(problem, state.history)

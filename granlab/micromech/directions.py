@@ -20,7 +20,7 @@ from itertools import permutations, product
 import numpy as np
 
 # Generators: (kind, coordinates, weight per direction); the weights are the
-# hemisphere weights of model.md section 2 (they sum to 1 over a rule).
+# hemisphere weights of docs/model.md section 2 (they sum to 1 over a rule).
 _BAZANT_OH: dict[int, list[tuple[tuple[float, float, float], float]]] = {
     37: [
         ((1.0, 0.0, 0.0), 0.0214477714606),
@@ -56,6 +56,7 @@ class DirectionRule:
 
     @property
     def count(self) -> int:
+        """The number of directions of the rule."""
         return int(self.w.size)
 
 
@@ -81,6 +82,7 @@ def _orbit(gen: tuple[float, float, float]) -> list[np.ndarray]:
 
 @lru_cache(maxsize=None)
 def bazant_oh(count: int) -> DirectionRule:
+    """The Bazant-Oh hemisphere rule of 21, 33 or 37 directions (weights summing to 1), cached."""
     if count not in _BAZANT_OH:
         raise ValueError(f"Bazant-Oh rule must be one of {BAZANT_OH_COUNTS}, got {count}")
     ns, ws = [], []

@@ -23,11 +23,14 @@ def fabric_tensor_F(a20: float, a22: float = 0.0, b22: float = 0.0) -> np.ndarra
 
 
 def rotation_about_x3(omega_deg: float) -> np.ndarray:
+    """The rotation matrix by omega [deg] about the x3 axis."""
     c, s = np.cos(np.radians(omega_deg)), np.sin(np.radians(omega_deg))
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def rotated_F(a20: float, a22: float, b22: float, omega_deg: float) -> np.ndarray:
+    """The fabric tensor F of (a20, a22, b22) [-] rotated by omega [deg] about x3 (the loading direction
+    against the deposition direction)."""
     R = rotation_about_x3(omega_deg)
     return R @ fabric_tensor_F(a20, a22, b22) @ R.T
 

@@ -1,4 +1,4 @@
-"""Macro-micro coupling of the CH model (model.md section 3) for one strain increment.
+"""Macro-micro coupling of the CH model (docs/model.md section 3) for one strain increment.
 
 Unknowns: local contact displacement increments dd (N, 3) and the stress increment
 dsig (6).  Equations, solved together by Newton with the algorithmic contact

@@ -37,7 +37,7 @@ class MaterialError(ValueError):
 
 @dataclass(frozen=True)
 class MaterialParams:
-    """Model parameters in user units (see model.md section 5)."""
+    """Model parameters in user units (see docs/model.md section 5)."""
 
     kn0: float  # N/mm
     ne: float

@@ -11,11 +11,13 @@ import math
 import numpy as np
 
 def to_tensor(v: np.ndarray) -> np.ndarray:
+    """The symmetric 3x3 tensor of a Voigt vector (tensor shear components)."""
     v = np.asarray(v)
     return np.array([[v[0], v[5], v[4]], [v[5], v[1], v[3]], [v[4], v[3], v[2]]])
 
 
 def to_voigt(t: np.ndarray) -> np.ndarray:
+    """The Voigt vector (11, 22, 33, 23, 13, 12) of a symmetric 3x3 tensor."""
     t = np.asarray(t)
     return np.array([t[0, 0], t[1, 1], t[2, 2], t[1, 2], t[0, 2], t[0, 1]])
 
