@@ -1,5 +1,9 @@
 """Figures from results: pure functions (results -> matplotlib Figures); saving is the CLI's job.
 
+The figures are ``matplotlib.figure.Figure`` objects on their own Agg canvas, not made through
+pyplot: importing this module or drawing a figure neither chooses nor changes the user's
+matplotlib backend.
+
 Layout rules (the same for 1 to 25 tests):
 
 - a simulation is a line, its measurement markers of the same colour (and a marker shape of
@@ -23,16 +27,16 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import matplotlib
+import sys
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.legend_handler import HandlerTuple  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.legend_handler import HandlerTuple
+from matplotlib.lines import Line2D
 
-from .experiments import load_experiment  # noqa: E402
+from .experiments import load_experiment
 
 LABELS = {
     "eps_a": "axial strain ε_a [%]", "eps_v": "volumetric strain ε_v [%] (compression +)",
@@ -56,8 +60,32 @@ GROUP_ORDER = ["drained triaxial compression", "drained triaxial extension", "un
                "undrained triaxial extension", "true triaxial", "oedometric", "isotropic", "general"]
 
 
+# ------------------------------------------------------------------ figures without pyplot
+def figure(**kw) -> Figure:
+    """A Figure (``Figure`` keywords, figsize in inches) on its own Agg canvas, which pyplot does not
+    manage: no backend is chosen, no window opens, and it is freed with its last reference."""
+    fig = Figure(**kw)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def subplots(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] | None = None,
+             layout: str | None = "constrained", **kw):
+    """(Figure, axes) like ``pyplot.subplots`` (figsize in inches), the figure made by ``figure``."""
+    fig = figure(figsize=figsize, layout=layout)
+    return fig, fig.subplots(nrows, ncols, **kw)
+
+
+def release(fig) -> None:
+    """Close a figure in pyplot where pyplot manages it (figures of ``subplots`` need nothing)."""
+    plt = sys.modules.get("matplotlib.pyplot")
+    if plt is not None:
+        plt.close(fig)
+
+
 # ------------------------------------------------------------------ loading
 def load_results(result_dir: str | Path) -> tuple[dict, dict[str, pd.DataFrame]]:
+    """(summary.json as a dict, test name -> its CSV as a DataFrame) of a folder written by granlab run."""
     result_dir = Path(result_dir)
     summary = json.loads((result_dir / "summary.json").read_text())
     data = {t["name"]: pd.read_csv(result_dir / t["csv"], comment="#") for t in summary["tests"]}
@@ -65,6 +93,8 @@ def load_results(result_dir: str | Path) -> tuple[dict, dict[str, pd.DataFrame]]
 
 
 def load_experiments(summary: dict, extra: list[Path] | None = None) -> dict[str, pd.DataFrame]:
+    """name -> measurement in granlab units: the experiment each test of the run names (with its mapping),
+    and the extra files by file stem (granlab plot --experiments)."""
     exps = {}
     for t in summary["tests"]:
         if t.get("experiment"):
@@ -125,6 +155,7 @@ def panel_ranges(frames, x: str, y: str, xlog: bool = False) -> tuple[float, flo
 
 
 def test_config(summary: dict, name: str) -> dict:
+    """The config of test ``name`` as recorded in summary.json ({} where it is not there)."""
     for t in summary.get("config", {}).get("tests", []) or []:
         if t.get("name") == name:
             return t
@@ -277,11 +308,6 @@ def _has(df, *cols):
     return df is not None and all(c in df and df[c].notna().any() for c in cols)
 
 
-def _measured_y(exp, y):
-    """The measured column for quantity y (None where the file lacks it)."""
-    return y if _has(exp, "eps_a", y) or (y != "eps_a" and _has(exp, y)) else None
-
-
 def _panel_layout(groups: dict[str, list[str]], max_overlay: int):
     """Rows of panels: [(title, [test names], group, small_multiple)]."""
     overlay = [(g, ns, g, False) for g, ns in groups.items() if len(ns) <= max_overlay]
@@ -304,7 +330,7 @@ def _grid(rows, title):
         w, h = 2.6, 2.2
     else:
         w, h = 5.6, 3.7  # 4 in for the axes, the rest for the legend on the right
-    fig, axes = plt.subplots(len(rows), ncols, figsize=(w * ncols + 0.4, h * len(rows) + 0.6), squeeze=False,
+    fig, axes = subplots(len(rows), ncols, figsize=(w * ncols + 0.4, h * len(rows) + 0.6), squeeze=False,
                              layout="constrained")
     fig.suptitle(title, fontsize=10)
     out = []
@@ -491,7 +517,7 @@ def _paper_layout(title, summary, data, exps, groups):
     """The layout of the paper's Figs. 2 and 3: q and e against eps_a side by side, one row per
     drained group, one legend per row outside the axes."""
     n_rows = len(groups)
-    fig, axes = plt.subplots(n_rows, 2, figsize=(10.5, 3.6 * n_rows + 0.5), squeeze=False, layout="constrained")
+    fig, axes = subplots(n_rows, 2, figsize=(10.5, 3.6 * n_rows + 0.5), squeeze=False, layout="constrained")
     fig.suptitle(title, fontsize=10)
     for r, (g, names) in enumerate(groups.items()):
         a1, a2 = axes[r]
@@ -550,125 +576,140 @@ def _mark_nl(ax, s, c, name, handles, labels, ls=":"):
 
 def cyclic_figures(title: str, summary: dict, data: dict[str, pd.DataFrame], exps: dict[str, pd.DataFrame],
                    loose: dict[str, pd.DataFrame] | None = None) -> dict:
-    figs = {}
+    """name -> Figure of the cyclic tests: r_u and double amplitude against N, q-p' paths and q-eps_a
+    loops beside their measured tests, and an overview row per test (up to 4 tests); loose: measured
+    cyclic files of no test (granlab plot --experiments)."""
     names = list(data)
     series = {n: cyclic_series(summary, n, data[n]) for n in names}
     mseries = {n: cyclic_series(summary, n, exps[n], measured=True) for n in names
                if n in exps and _has(exps[n], "eps_a")}
-    for n, e in (loose or {}).items():
-        mseries[n] = cyclic_series(summary, n, e, measured=True)
-    measured_of = {n: n for n in names if n in mseries}
-
-    # r_u at the end of each cycle, and double amplitude, against N
+    loose_series = {n: cyclic_series(summary, n, e, measured=True) for n, e in (loose or {}).items()}
+    mseries.update(loose_series)
+    measured = {n: mseries[n] for n in names if n in mseries}
+    figs = {}
     for fname, key_k, key_v, ylab, thr in (("cyclic_ru_N", "k_ru", "ru_end", "ru", RU_LIQUEFIED),
                                            ("cyclic_eps_da_N", "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
-        fig, ax = plt.subplots(figsize=(8.6, 4.0), layout="constrained")
-        fig.suptitle(title, fontsize=10)
-        handles, labels = [], []
-        for i, n in enumerate(names):
-            c, mk = COLORS[i % len(COLORS)], MARKERS[i % len(MARKERS)]
-            s = series[n]
-            if fname == "cyclic_ru_N":
-                if s["ru"] is None:
-                    continue
-                ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35, zorder=1, label=f"_{n} trace")
-            ln = ax.plot(s[key_k], _scale(ylab, s[key_v]), "-", marker=mk, ms=4, color=c, lw=1.5, zorder=2,
-                         label=n)[0]
-            hs = [ln]
-            if n in measured_of:
-                m = mseries[n]
-                if len(m[key_k]):
-                    hs.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker=mk, ms=5, mfc="white",
-                                      mec=c, mew=1.1, color=c, zorder=3, label=f"{n} (measured)")[0])
-            handles.append(tuple(hs) if len(hs) > 1 else ln)
-            labels.append(n + (" (line: simulation, markers: measured)" if len(hs) > 1 else ""))
-            _mark_nl(ax, s, c, n, handles, labels)
-            if n in measured_of:
-                _mark_nl(ax, mseries[n], c, f"{n} measured", handles, labels, ls="-.")
-        for k, (n, m) in enumerate((loose or {}).items()):
-            if len(m[key_k]):
-                handles.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker="x", color="0.35",
-                                       label=f"{n} (measured)")[0])
-                labels.append(f"{n} (measured)")
-        handles.append(ax.axhline(_scale(ylab, thr), color="k", ls="--", lw=0.8, zorder=1, label="_criterion"))
-        labels.append(f"criterion: {'r_u' if ylab == 'ru' else 'ε_a,DA'} = "
-                      f"{thr:g}" + ("" if ylab == "ru" else f" ({100 * thr:g} %)"))
-        ax.set_xlim(left=0)
-        if ylab == "ru":
-            ax.set_ylim(min(0.0, ax.get_ylim()[0]), max(1.05, ax.get_ylim()[1]))
-        else:
-            ax.set_ylim(bottom=0)
-        _label(ax, "cycle", ylab)
-        ax.set_title(("r_u at the end of each cycle (q back at 0); faint: r_u during the cycles"
-                      if fname == "cyclic_ru_N" else "double-amplitude axial strain of each cycle")
-                     + "\n" + CRITERION, fontsize=8)
-        _legend_right(ax, handles, labels)
-        figs[fname] = fig
-
-    # q-p' paths and q-eps_a loops: one row per test, the measured test beside it
+        figs[fname] = _cyclic_against_n(title, series, measured, loose_series, key_k, key_v, ylab, thr)
     for fname, x in (("cyclic_q_p", "p_kPa"), ("cyclic_q_eps_a", "eps_a")):
-        ncols = 2 if measured_of else 1
-        fig, axes = plt.subplots(len(names), ncols, figsize=(4.6 * ncols + 0.4, 3.4 * len(names) + 0.5),
-                                 squeeze=False, layout="constrained")
-        fig.suptitle(title, fontsize=10)
-        for i, n in enumerate(names):
-            c = COLORS[i % len(COLORS)]
-            a = axes[i][0]
-            a.plot(_scale(x, data[n][x]), data[n]["q_kPa"], "-", color=c, lw=1.0, label=n)
-            a.set_title(f"{n}: simulation", fontsize=9)
-            _label(a, x, "q_kPa")
-            if ncols == 2:
-                b = axes[i][1]
-                if n in measured_of:
-                    e = exps[n]
-                    b.plot(_scale(x, e[x]), e["q_kPa"], "-", color=c, lw=0.8, label=f"{n} (measured)")
-                    b.set_title(f"{n}: measured", fontsize=9)
-                    _label(b, x, "q_kPa")
-                    b.sharex(a)
-                    b.sharey(a)
-                else:
-                    b.set_visible(False)
-        figs[fname] = fig
-
-    # one overview row per test (gallery): loops, path, r_u and double amplitude against N
+        figs[fname] = _cyclic_paths(title, data, exps, measured, x)
     if len(names) <= 4:
-        fig, axes = plt.subplots(len(names), 4, figsize=(16, 3.4 * len(names) + 0.5), squeeze=False,
-                                 layout="constrained")
-        fig.suptitle(title, fontsize=10)
-        for i, n in enumerate(names):
-            c, s, d = COLORS[i % len(COLORS)], series[n], data[n]
-            a = axes[i]
-            a[0].plot(_scale("eps_a", d["eps_a"]), d["q_kPa"], "-", color=c, lw=1.0)
-            _label(a[0], "eps_a", "q_kPa")
-            a[0].set_title(f"{n}: q-ε_a loops", fontsize=9)
-            a[1].plot(d["p_kPa"], d["q_kPa"], "-", color=c, lw=1.0)
-            _label(a[1], "p_kPa", "q_kPa")
-            a[1].set_title("effective stress path", fontsize=9)
-            for ax, kk, vv, y, thr in ((a[2], "k_ru", "ru_end", "ru", RU_LIQUEFIED),
-                                       (a[3], "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
-                if y == "ru" and s["ru"] is not None:
-                    ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35)
-                ax.plot(s[kk], _scale(y, s[vv]), "-o", color=c, ms=3.5, lw=1.4, label="simulation")
-                if n in measured_of and len(mseries[n][kk]):
-                    ax.plot(mseries[n][kk], _scale(y, mseries[n][vv]), ls="None", marker="s", ms=4.5, mfc="white",
-                            mec=c, color=c, zorder=3, label="measured")
-                ax.axhline(_scale(y, thr), color="k", ls="--", lw=0.8)
-                if s["N_L"] is not None:
-                    ax.axvline(s["N_L"], color=c, ls=":", lw=1.2)
-                ax.set_xlim(left=0)
-                ax.set_ylim(bottom=0)
-                _label(ax, "cycle", y)
-            nl = (f"N_L = {s['N_L']:.1f} ({s['criterion']})" if s["N_L"] is not None
-                  else f"no liquefaction by N = {s['N'].max():.1f}")
-            mtxt = "; squares: measured" if n in measured_of else ""
-            a[2].set_title(f"r_u at the end of each cycle{mtxt}\n{nl}", fontsize=8)
-            a[3].set_title(f"double amplitude per cycle{mtxt}\ncriteria: r_u ≥ {RU_LIQUEFIED:g} or "
-                           f"ε_a,DA ≥ {100 * DA_LIQUEFIED:g} %", fontsize=8)
-        figs["cyclic_overview"] = fig
+        figs["cyclic_overview"] = _cyclic_overview(title, data, series, measured)
     return figs
 
 
+def _cyclic_against_n(title, series, measured, loose_series, key_k, key_v, ylab, thr):
+    """r_u at the end of each cycle (ylab 'ru') or the double amplitude per cycle ('eps_a_da')
+    against N, every test in one panel with its N_L, the criterion thr as a line."""
+    fig, ax = subplots(figsize=(8.6, 4.0), layout="constrained")
+    fig.suptitle(title, fontsize=10)
+    handles, labels = [], []
+    for i, (n, s) in enumerate(series.items()):
+        c, mk = COLORS[i % len(COLORS)], MARKERS[i % len(MARKERS)]
+        if ylab == "ru":
+            if s["ru"] is None:
+                continue
+            ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35, zorder=1, label=f"_{n} trace")
+        ln = ax.plot(s[key_k], _scale(ylab, s[key_v]), "-", marker=mk, ms=4, color=c, lw=1.5, zorder=2,
+                     label=n)[0]
+        hs = [ln]
+        if n in measured:
+            m = measured[n]
+            if len(m[key_k]):
+                hs.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker=mk, ms=5, mfc="white",
+                                  mec=c, mew=1.1, color=c, zorder=3, label=f"{n} (measured)")[0])
+        handles.append(tuple(hs) if len(hs) > 1 else ln)
+        labels.append(n + (" (line: simulation, markers: measured)" if len(hs) > 1 else ""))
+        _mark_nl(ax, s, c, n, handles, labels)
+        if n in measured:
+            _mark_nl(ax, measured[n], c, f"{n} measured", handles, labels, ls="-.")
+    for n, m in loose_series.items():
+        if len(m[key_k]):
+            handles.append(ax.plot(m[key_k], _scale(ylab, m[key_v]), ls="None", marker="x", color="0.35",
+                                   label=f"{n} (measured)")[0])
+            labels.append(f"{n} (measured)")
+    handles.append(ax.axhline(_scale(ylab, thr), color="k", ls="--", lw=0.8, zorder=1, label="_criterion"))
+    labels.append(f"criterion: {'r_u' if ylab == 'ru' else 'ε_a,DA'} = "
+                  f"{thr:g}" + ("" if ylab == "ru" else f" ({100 * thr:g} %)"))
+    ax.set_xlim(left=0)
+    if ylab == "ru":
+        ax.set_ylim(min(0.0, ax.get_ylim()[0]), max(1.05, ax.get_ylim()[1]))
+    else:
+        ax.set_ylim(bottom=0)
+    _label(ax, "cycle", ylab)
+    ax.set_title(("r_u at the end of each cycle (q back at 0); faint: r_u during the cycles"
+                  if ylab == "ru" else "double-amplitude axial strain of each cycle") + "\n" + CRITERION, fontsize=8)
+    _legend_right(ax, handles, labels)
+    return fig
+
+
+def _cyclic_paths(title, data, exps, measured, x):
+    """q against x (p_kPa: stress paths, eps_a: loops), one row per test, its measured test beside it."""
+    names = list(data)
+    ncols = 2 if measured else 1
+    fig, axes = subplots(len(names), ncols, figsize=(4.6 * ncols + 0.4, 3.4 * len(names) + 0.5),
+                         squeeze=False, layout="constrained")
+    fig.suptitle(title, fontsize=10)
+    for i, n in enumerate(names):
+        c = COLORS[i % len(COLORS)]
+        a = axes[i][0]
+        a.plot(_scale(x, data[n][x]), data[n]["q_kPa"], "-", color=c, lw=1.0, label=n)
+        a.set_title(f"{n}: simulation", fontsize=9)
+        _label(a, x, "q_kPa")
+        if ncols == 2:
+            b = axes[i][1]
+            if n in measured:
+                e = exps[n]
+                b.plot(_scale(x, e[x]), e["q_kPa"], "-", color=c, lw=0.8, label=f"{n} (measured)")
+                b.set_title(f"{n}: measured", fontsize=9)
+                _label(b, x, "q_kPa")
+                b.sharex(a)
+                b.sharey(a)
+            else:
+                b.set_visible(False)
+    return fig
+
+
+def _cyclic_overview(title, data, series, measured):
+    """One row per test (gallery): q-eps_a loops, stress path, r_u and double amplitude against N."""
+    names = list(data)
+    fig, axes = subplots(len(names), 4, figsize=(16, 3.4 * len(names) + 0.5), squeeze=False,
+                         layout="constrained")
+    fig.suptitle(title, fontsize=10)
+    for i, n in enumerate(names):
+        c, s, d = COLORS[i % len(COLORS)], series[n], data[n]
+        a = axes[i]
+        a[0].plot(_scale("eps_a", d["eps_a"]), d["q_kPa"], "-", color=c, lw=1.0)
+        _label(a[0], "eps_a", "q_kPa")
+        a[0].set_title(f"{n}: q-ε_a loops", fontsize=9)
+        a[1].plot(d["p_kPa"], d["q_kPa"], "-", color=c, lw=1.0)
+        _label(a[1], "p_kPa", "q_kPa")
+        a[1].set_title("effective stress path", fontsize=9)
+        for ax, kk, vv, y, thr in ((a[2], "k_ru", "ru_end", "ru", RU_LIQUEFIED),
+                                   (a[3], "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
+            if y == "ru" and s["ru"] is not None:
+                ax.plot(s["N"], s["ru"], "-", color=c, lw=0.6, alpha=0.35)
+            ax.plot(s[kk], _scale(y, s[vv]), "-o", color=c, ms=3.5, lw=1.4, label="simulation")
+            if n in measured and len(measured[n][kk]):
+                ax.plot(measured[n][kk], _scale(y, measured[n][vv]), ls="None", marker="s", ms=4.5, mfc="white",
+                        mec=c, color=c, zorder=3, label="measured")
+            ax.axhline(_scale(y, thr), color="k", ls="--", lw=0.8)
+            if s["N_L"] is not None:
+                ax.axvline(s["N_L"], color=c, ls=":", lw=1.2)
+            ax.set_xlim(left=0)
+            ax.set_ylim(bottom=0)
+            _label(ax, "cycle", y)
+        nl = (f"N_L = {s['N_L']:.1f} ({s['criterion']})" if s["N_L"] is not None
+              else f"no liquefaction by N = {s['N'].max():.1f}")
+        mtxt = "; squares: measured" if n in measured else ""
+        a[2].set_title(f"r_u at the end of each cycle{mtxt}\n{nl}", fontsize=8)
+        a[3].set_title(f"double amplitude per cycle{mtxt}\ncriteria: r_u ≥ {RU_LIQUEFIED:g} or "
+                       f"ε_a,DA ≥ {100 * DA_LIQUEFIED:g} %", fontsize=8)
+    return fig
+
+
 def save(figs: dict, out: Path, pdf: bool = False, dpi: int = 130) -> list[Path]:
+    """Write each figure as out/NAME.png (dpi: pixels per inch), and as NAME.pdf with pdf; returns the
+    paths written."""
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for name, fig in figs.items():
@@ -678,5 +719,5 @@ def save(figs: dict, out: Path, pdf: bool = False, dpi: int = 130) -> list[Path]
         if pdf:
             fig.savefig(out / f"{name}.pdf")
             paths.append(out / f"{name}.pdf")
-        plt.close(fig)
+        release(fig)
     return paths
