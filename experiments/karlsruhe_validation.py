@@ -5,7 +5,7 @@ drained tests and the undrained TMU1-12, each against its measurement.
     python experiments/karlsruhe_validation.py SAND.yaml [--out DIR] [--workers N]
 
 Per test: NRMSE of q and eps_v (drained) or of q and p' (undrained) against axial strain
-(granlab.analysis.compare, the metric of granlab run and calibrate: RMS of simulation minus
+(granlab.programme and granlab.analysis.compare, the metric of granlab run and calibrate: RMS of simulation minus
 measurement at the measured strains up to the test's configured end, a simulation that stopped
 early counting with its last value, divided by the measured range of the whole curve), and the
 mean of the two.  Per group:
@@ -28,9 +28,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from granlab import config as C  # noqa: E402
-from granlab.analysis.compare import compare, configured_end  # noqa: E402
-from granlab.driver import run_test  # noqa: E402
-from granlab.experiments import load_experiment  # noqa: E402
+from granlab.programme import run_programme  # noqa: E402
 
 CALIBRATION = ("TMD2", "TMD5", "TMD7", "TMD10", "TMD17", "TMD20", "TMD22", "TMD25")
 CONFIGS = (ROOT / "configs" / "karlsruhe_drained_all.yaml", ROOT / "configs" / "karlsruhe_undrained.yaml")
@@ -46,17 +44,11 @@ def group(name: str) -> str:
 
 def _one(args):
     cfg_path, sand_path, name = args
-    cfg = C.load_config(cfg_path)
-    data = C.canonical(cfg)
-    data["sand"] = C.load_sand(Path(sand_path)).model_dump(mode="json", by_alias=True)
-    data["tests"] = [t for t in data["tests"] if t["name"] == name]
-    new = C.config_from_dict(data, source=str(cfg_path))
-    new._base_dir = cfg._base_dir
-    test = new.tests[0]
+    sand = C.load_sand(Path(sand_path)).model_dump(mode="json", by_alias=True)
+    cfg = C.load_config(cfg_path).updated_copy(str(cfg_path), sand=sand, tests=[name])
     t0 = time.perf_counter()
-    res = run_test(new, test)
-    exp, _ = load_experiment(new.experiment_path(test))
-    cm = compare(res.data, exp, end=configured_end(test), completed=res.completed) if len(res.data) > 0 else {}
+    prog = run_programme(cfg)
+    res, cm = prog.results[0], prog.scores[name]["nrmse"]
     second = "eps_v" if name.startswith("TMD") else "p_kPa"
     q, s = cm.get("q_kPa"), cm.get(second)
     return dict(test=name, group=group(name), status=res.status, nrmse_q=q,

@@ -25,9 +25,10 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr,
 from .experiments import safe_load_unique, yaml_where
 from .micromech import directions as dirs
 from .micromech import fabric as fab
+from .errors import GranlabError
 
 
-class ConfigError(ValueError):
+class ConfigError(GranlabError, ValueError):
     """A config that cannot be used; ``str(err)`` is one line per problem."""
 
 
@@ -385,6 +386,23 @@ class Config(_Strict):
     @property
     def effective_fabric(self) -> Fabric:
         return self.fabric if self.fabric is not None else self.sand.fabric
+
+    def updated_copy(self, source: str = "<config>", *, sand: dict | None = None, numerics: dict | None = None,
+                     tests: list[str] | None = None) -> "Config":
+        """A re-validated copy: ``sand`` (a mapping as written) replaces the sand, ``numerics`` overrides
+        those fields, ``tests`` keeps only the tests of these names (in the config's order).  Same checks
+        and located one-line errors (prefixed by ``source``) as loading; the base dir carries over."""
+        data = canonical(self)
+        if sand is not None:
+            data["sand"] = sand
+        if numerics:
+            data["numerics"] = {**data["numerics"], **numerics}
+        if tests is not None:
+            keep = set(tests)
+            data["tests"] = [t for t in data["tests"] if t["name"] in keep]
+        new = config_from_dict(data, source)
+        new._base_dir = self._base_dir
+        return new
 
     @model_validator(mode="after")
     def _physics(self):

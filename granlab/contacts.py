@@ -27,6 +27,7 @@ import yaml
 
 from .analysis.anisotropy import ContactSet
 from .experiments import yaml_where
+from .errors import GranlabError
 
 KIND = {"n_x": "-", "n_y": "-", "n_z": "-", "f_n": "force", "ft_x": "force", "ft_y": "force", "ft_z": "force",
         "l_x": "length", "l_y": "length", "l_z": "length", "id_1": "id", "id_2": "id"}
@@ -36,7 +37,7 @@ UNITS = {"force": {"N": 1.0, "kN": 1e3, "mN": 1e-3}, "length": {"mm": 1.0, "m": 
 DEFAULT_UNIT = {"force": "N", "length": "mm", "-": "-", "id": "-"}
 
 
-class ContactFileError(ValueError):
+class ContactFileError(GranlabError, ValueError):
     """One line naming the file (and row, column or field)."""
 
 

@@ -10,6 +10,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import yaml
 
+from .errors import GranlabError
+
 if TYPE_CHECKING:  # pandas only where a measurement is read
     import pandas as pd
 
@@ -56,7 +58,7 @@ UNITS = {"strain": {"-": 1.0, "percent": 0.01, "%": 0.01},
          "ratio": {"-": 1.0}}
 
 
-class ExperimentError(ValueError):
+class ExperimentError(GranlabError, ValueError):
     """One line naming the file (and row and column where it applies)."""
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from . import __version__
 from . import config as C
 from .driver.run import Result
+from .errors import GranlabError
 
 CONVENTION = ("compression positive; strains dimensionless (0.01 = 1 %), totals from the test start; "
               "axis 1 = axial; q = sigma_1 - (sigma_2 + sigma_3)/2 direction-signed sqrt(3 J2) "
@@ -94,7 +95,7 @@ def write_summary(cfg: C.Config, results: list[Result], out: Path, extra: dict |
 
 
 # ------------------------------------------------------------------ output folders
-class OutputError(ValueError):
+class OutputError(GranlabError, ValueError):
     """An output folder that cannot be used; ``str(err)`` is one line."""
 
 
@@ -268,3 +269,102 @@ def _publish(stage: Path, out: Path) -> list[str]:
     if left:
         return [f"{out}: not written by this run, kept: {', '.join(left)}"]
     return []
+
+
+# ------------------------------------------------------------------ tables
+def _cell(v, fmt: str) -> str:
+    width = int("".join(ch for ch in fmt.split(".")[0] if ch.isdigit()) or 0)
+    return format(v, fmt) if isinstance(v, (int, float)) else "-".rjust(width)
+
+
+def results_table(rows: list[dict]) -> list[str]:
+    """The lines of the table granlab run prints: one row per test (rows: :func:`summarize` with the
+    test's summary entry), with NRMSE columns and their definition where a test has a measurement."""
+    with_exp = any("nrmse" in r for r in rows)
+    head = f"{'test':<24} {'status':<10} {'q_peak_kPa':>11} {'eps_a@peak':>10} {'q/p_end':>8} {'e_end':>7} {'time_s':>7}"
+    if with_exp:
+        head += f" {'NRMSE_q':>8} {'NRMSE_v':>8}"
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        line = (f"{r['name']:<24} {r['status']:<10} {_cell(r.get('peak_q_kPa'), '11.1f')} "
+                f"{_cell(r.get('eps_a_at_peak'), '10.4f')} {_cell(r.get('final_eta'), '8.3f')} "
+                f"{_cell(r.get('final_e'), '7.4f')} {_cell(r.get('run_time_s'), '7.2f')}")
+        if with_exp:
+            e = r.get("nrmse", {})
+            qv = e.get("q_kPa", e.get("sigma_ratio"))
+            vv = e.get("eps_v", e.get("e", e.get("u_kPa")))
+            line += f" {_cell(qv, '8.3f')} {_cell(vv, '8.3f')}"
+        lines.append(line)
+    if with_exp:
+        lines.append("NRMSE: RMS of (simulation at the measured axial strains - measurement) up to the test's "
+                     "configured end (the last simulated value held after an early stop), divided by the measured "
+                     "range of the whole curve (q or sigma_1/sigma_3; eps_v, e or u)")
+    return lines
+
+
+# (key, label, unit) of the fabric table and of fabric.csv, in order
+FABRIC_ROWS = [
+    ("contacts", "contacts N_c", "-"), ("weight_fraction", "fraction of all contacts", "-"),
+    ("coordination", "coordination number Z = 2 N_c / N_p", "-"),
+    ("a_c", "a_c contact-normal anisotropy", "-"), ("a_d", "a_d branch-length anisotropy", "-"),
+    ("a_n", "a_n normal-force anisotropy", "-"), ("a_t", "a_t tangential-force anisotropy", "-"),
+    ("qp_sff", "q/p SFF (2/5)(a_c+a_d+a_n+1.5a_t)", "-"), ("qp", "q/p of the stress", "-"),
+    ("p_kPa", "p' mean stress", "kPa"), ("q_kPa", "q deviatoric stress", "kPa"),
+    ("density_fit_error", "fit check |a| of sum omega nn (0: exact)", "-"),
+    ("f0_N", "f0 mean normal force (density divided out)", "N"), ("d0_mm", "d0 mean branch length", "mm"),
+    ("K_kPa", "K = s:F", "kPa"), ("K2_kPa", "K2 = tr(sFF)", "kPa"), ("K3_kPa2", "K3 = tr(ssF)", "kPa^2"),
+    ("K4_kPa2", "K4 = tr(ssFF)", "kPa^2"), ("A_prime", "A' = n^F:n^S", "-"), ("K_c_kPa", "K_c reference", "kPa"),
+    ("phi_K", "phi_K = K/K_c", "-"), ("psi", "psi = e - e_c (seed e_c)", "-"),
+    ("sliding_fraction", "sliding fraction |f_t| >= mu f_n", "-"), ("strong_fraction", "strong fraction f_n > mean", "-"),
+]
+
+
+def json_clean(v):
+    """v with arrays as lists, numpy scalars as Python numbers and non-finite floats as None (JSON)."""
+    if isinstance(v, np.ndarray):
+        return [json_clean(x) for x in v.tolist()]
+    if isinstance(v, list):
+        return [json_clean(x) for x in v]
+    if isinstance(v, (float, np.floating)):
+        return None if not math.isfinite(float(v)) else float(v)
+    if isinstance(v, (np.integer,)):
+        return int(v)
+    return v
+
+
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def write_fabric(out: Path, results: dict[str, dict], file: str, stress_kPa, stress_source: str | None,
+                 friction: float | None, void_ratio: float | None, kc_alpha: float, kc_zeta: float) -> None:
+    """fabric.json (the inputs, units, conventions and every measure per network) and fabric.csv
+    (one row per network, the columns of FABRIC_ROWS) of ``granlab fabric``."""
+    from .analysis import anisotropy
+
+    doc = dict(file=file, stress_kPa=json_clean(stress_kPa) if stress_kPa is not None else None,
+               stress_source=stress_source, friction=friction, void_ratio=void_ratio,
+               K_c=dict(alpha=kc_alpha, zeta=kc_zeta, p_unit="kPa"), units={k: u for k, _, u in FABRIC_ROWS},
+               conventions=anisotropy.__doc__.split("\n\n")[0],
+               networks={n: {k: json_clean(v) for k, v in r.items()} for n, r in results.items()})
+    (out / "fabric.json").write_text(json.dumps(doc, indent=2, allow_nan=False))
+    keys = [k for k, _, _ in FABRIC_ROWS]
+    with open(out / "fabric.csv", "w") as fh:
+        fh.write("network," + ",".join(keys) + "\n")
+        for n, r in results.items():
+            fh.write(n + "," + ",".join(f"{r[k]:.10g}" if _finite(r.get(k)) else "" for k in keys) + "\n")
+
+
+def fabric_table(results: dict[str, dict]) -> list[str]:
+    """The lines of the table granlab fabric prints: a row per measure given for any network, a
+    column per network, the unit last."""
+    names = list(results)
+    head = f"{'quantity':<44}" + "".join(f"{n:>12}" for n in names) + f"  {'unit':<6}"
+    lines = [head, "-" * len(head)]
+    for k, label, unit in FABRIC_ROWS:
+        vals = [results[n].get(k) for n in names]
+        if not any(_finite(v) for v in vals):
+            continue
+        lines.append(f"{label:<44}" + "".join(f"{v:>12.4g}" if _finite(v) else f"{'-':>12}" for v in vals)
+                     + f"  {unit:<6}")
+    return lines

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import GranlabError
+
 NRMSE_ORDER = ["q_kPa", "sigma_ratio", "eps_v", "e", "p_kPa", "u_kPa"]
 NRMSE_NAMES = {"q_kPa": "q", "sigma_ratio": "σ'1/σ'3", "eps_v": "ε_v", "e": "e", "p_kPa": "p'", "u_kPa": "u"}
 CAPTIONS = {
@@ -44,7 +46,7 @@ CAPTIONS = {
 }
 
 
-class ReportError(ValueError):
+class ReportError(GranlabError, ValueError):
     """One line naming the path and the problem."""
 
 

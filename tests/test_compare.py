@@ -24,13 +24,11 @@ def test_pinned_against_a_hand_computed_value():
     assert CM.nrmse_to_end(xs, ys, X, Y, 0.20) == pytest.approx(math.sqrt(600.0) / 100.0, rel=1e-12)
     # without an end: the whole measured curve (six points, the last error -40 again)
     assert CM.nrmse_to_end(xs, ys, X, Y) == pytest.approx(math.sqrt(4600.0 / 6) / 100.0, rel=1e-12)
-    # the former metric scored only the common range 0-10 %, normalised by 80 kPa there
-    assert CM.nrmse(xs, ys, X, Y) == pytest.approx(math.sqrt(500.0 / 3) / 80.0, rel=1e-12)
 
 
 def test_an_early_stop_cannot_score_better_than_a_completed_run():
     """A simulation exact up to where it stops (0.5 %) against one that completes 5 % off
-    everywhere: the early stop must score worse.  (The former metric gave it 0.)"""
+    everywhere: the early stop must score worse (scored on its common range only, it would get 0)."""
     x = np.linspace(0.0, 0.25, 126)
     meas = 600.0 * (1.0 - np.exp(-x / 0.02)) + 20.0
     xs = np.linspace(0.0, 0.20, 401)
@@ -40,7 +38,6 @@ def test_an_early_stop_cannot_score_better_than_a_completed_run():
     s_done = CM.nrmse_to_end(xs, done, x, meas, 0.20)
     s_early = CM.nrmse_to_end(xs[early], y_early, x, meas, 0.20)
     assert s_early > s_done > 0
-    assert CM.nrmse(xs[early], y_early, x, meas) == pytest.approx(0.0, abs=1e-12)  # the flaw of the former
     # the same simulation truncated anywhere scores no better than when it completes, for a
     # simulation that matches the measurement
     exact = 600.0 * (1.0 - np.exp(-xs / 0.02)) + 20.0

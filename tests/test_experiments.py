@@ -25,7 +25,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from granlab.analysis.compare import compare, nrmse
+from granlab.analysis.compare import compare, nrmse_to_end
 from granlab.cli import app
 from granlab.experiments import ExperimentError, load_experiment
 
@@ -384,35 +384,33 @@ def test_nrmse_constant_offset_is_offset_over_range():
     meas = 50.0 + 3000.0 * x - 8000.0 * x ** 2        # spans R = max - min on these points
     R = meas.max() - meas.min()
     c = 7.5
-    assert nrmse(x, meas + c, x, meas) == pytest.approx(c / R, rel=1e-12)
+    assert nrmse_to_end(x, meas + c, x, meas) == pytest.approx(c / R, rel=1e-12)
     # the simulation on a finer, unsorted grid of the same piecewise-linear curve: same answer
     xs = np.linspace(0.0, 0.1, 161)
     ys = np.interp(xs, x, meas) + c
     perm = np.random.default_rng(3).permutation(len(xs))
-    assert nrmse(xs[perm], ys[perm], x, meas) == pytest.approx(c / R, rel=1e-12)
-    assert nrmse(x, meas, x, meas) == 0.0
+    assert nrmse_to_end(xs[perm], ys[perm], x, meas) == pytest.approx(c / R, rel=1e-12)
+    assert nrmse_to_end(x, meas, x, meas) == 0.0
 
 
-def test_nrmse_uses_only_the_common_range():
+def test_nrmse_scores_up_to_the_end_and_holds_the_last_value():
     x = np.linspace(0.0, 0.2, 21)                      # measured to 20 %
     meas = 100.0 * x
-    meas[x > 0.1 + 1e-12] = -1e6                      # garbage outside the simulated range must not count
-    xs = np.linspace(0.0, 0.1, 11)                     # simulated to 10 % only
-    c = 2.0
-    inside = x <= 0.1 + 1e-12
-    R = meas[inside].max() - meas[inside].min()        # = 10
-    assert R == pytest.approx(10.0)
-    assert nrmse(xs, 100.0 * xs + c, x, meas) == pytest.approx(c / R, rel=1e-12)
-    # a known non-constant error: sim = 2 * meas on [0, 0.1] -> error = meas, rms / R = sqrt(mean(meas^2)) / 10
-    want = math.sqrt(np.mean(meas[inside] ** 2)) / 10.0
-    assert nrmse(xs, 200.0 * xs, x, meas) == pytest.approx(want, rel=1e-12)
+    meas[x > 0.15 + 1e-12] = 1e6                       # points beyond the configured end must not count
+    R = meas.max() - meas.min()                        # the range of the whole measured curve
+    xs = np.linspace(0.0, 0.1, 11)                     # simulated to 10 % only: 10 held beyond
+    inside = x <= 0.15 + 1e-12
+    held = np.minimum(100.0 * x[inside], 10.0)
+    want = math.sqrt(np.mean((held + 2.0 - meas[inside]) ** 2)) / R
+    assert nrmse_to_end(xs, 100.0 * xs + 2.0, x, meas, 0.15) == pytest.approx(want, rel=1e-12)
 
 
 def test_nrmse_undefined_cases():
     x = np.linspace(0, 1, 5)
-    assert nrmse(x, x, x, np.ones(5)) is None                  # no measured range
-    assert nrmse(x + 2.0, x, x, x) is None                     # no overlap
-    assert nrmse(np.array([0.0, 0.1]), np.zeros(2), x, x) is None  # a single point in common
+    assert nrmse_to_end(x, x, x, np.ones(5)) is None              # no measured range
+    assert nrmse_to_end(x + 2.0, x, x, x) is None                 # no measured point after the simulation's start
+    assert nrmse_to_end(x, x, x, x, 0.1) is None                  # a single measured point up to the end
+    assert nrmse_to_end(np.array([]), np.array([]), x, x) is None  # no simulated point
 
 
 def _sim(eps_a, **cols):

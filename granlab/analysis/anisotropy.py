@@ -57,13 +57,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import GranlabError
+
 P_ATM_KPA = 101.0  # seed 001: p_a = 101 kPa
 KC_ALPHA, KC_ZETA = 0.41, 0.894  # seed 001 Eq. 10: K_c = 0.41 p'^0.894, p' in kPa
 I3 = np.eye(3)
 _TINY = 1e-10  # relative size below which a deviatoric tensor counts as zero
 
 
-class AnisotropyError(ValueError):
+class AnisotropyError(GranlabError, ValueError):
     """A contact set the measures cannot be computed for (the message says why)."""
 
 
@@ -316,3 +318,40 @@ def rose_data(material, state) -> dict:
     r = analyse(cs, np.asarray(state.sigma, dtype=float) * 1e3)
     return dict(n=cs.n, w=cs.w, fn=cs.fn, ft=np.linalg.norm(cs.ft, axis=1), a_n_tensor=r["a_n_tensor"],
                 a_t_tensor=r["a_t_tensor"], F=r["F"], f0_N=r["f0_N"])
+
+
+# ------------------------------------------------------------------ a DEM contact list by sub-network
+def analyse_networks(cs: ContactSet, sigma_kPa=None, ids: np.ndarray | None = None, friction: float | None = None,
+                     void_ratio: float | None = None, by_network: bool = False, kc_alpha: float = KC_ALPHA,
+                     kc_zeta: float = KC_ZETA) -> dict[str, dict]:
+    """Network name ("all"; with by_network also "strong", f_n above the mean, and "weak") ->
+    :func:`analyse` of its contacts, with contacts, weight_fraction, psi (with void_ratio, against
+    the seed's e_c), coordination 2 N_c / N_p (all; with particle ids) and, with friction mu, the
+    sliding fraction |f_t| >= mu f_n.  AnisotropyError names the network."""
+    if friction is not None:
+        cs = ContactSet(cs.n, cs.w, cs.fn, cs.ft, cs.l,
+                        sliding=np.linalg.norm(cs.ft, axis=1) >= friction * cs.fn * (1.0 - 1e-6))
+    nets = {"all": np.ones(cs.fn.size, dtype=bool)}
+    if by_network:
+        strong = strong_mask(cs.fn, cs.w)
+        nets |= {"strong": strong, "weak": ~strong}
+    results = {}
+    for name, mask in nets.items():
+        sub = cs.subset(mask)
+        if sub.fn.size == 0:
+            results[name] = {"contacts": 0}
+            continue
+        try:
+            r = analyse(sub, sigma_kPa, kc_alpha=kc_alpha, kc_zeta=kc_zeta)
+        except AnisotropyError as exc:
+            raise AnisotropyError(f"{name} network: {exc}") from None
+        r["contacts"] = int(sub.fn.size)
+        r["weight_fraction"] = float(mask.mean())
+        if void_ratio is not None and "p_kPa" in r:
+            r["psi"] = float(void_ratio - e_c_seed(r["p_kPa"]))
+        if name == "all" and ids is not None:
+            r["coordination"] = 2.0 * cs.fn.size / len(set(ids.ravel().tolist()))
+        if name != "all":
+            r.pop("strong_fraction", None)
+        results[name] = r
+    return results

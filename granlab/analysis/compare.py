@@ -24,24 +24,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-
-def nrmse(x_sim, y_sim, x_exp, y_exp) -> float | None:
-    """The former metric, kept to compare with earlier reports (not used by run, calibrate or
-    the validation): points of the common axial-strain range only, normalised by the measured
-    range over those points (a run that stops early is scored on its few points)."""
-    x_sim, y_sim = np.asarray(x_sim, float), np.asarray(y_sim, float)
-    x_exp, y_exp = np.asarray(x_exp, float), np.asarray(y_exp, float)
-    order = np.argsort(x_sim, kind="stable")
-    x_sim, y_sim = x_sim[order], y_sim[order]
-    lo, hi = max(x_sim.min(), x_exp.min()), min(x_sim.max(), x_exp.max())
-    m = (x_exp >= lo) & (x_exp <= hi)
-    if m.sum() < 2:
-        return None
-    rng = float(np.ptp(y_exp[m]))
-    if rng <= 0:
-        return None
-    ys = np.interp(x_exp[m], x_sim, y_sim)
-    return float(np.sqrt(np.mean((ys - y_exp[m]) ** 2)) / rng)
+QUANTITIES = ("q_kPa", "sigma_ratio", "eps_v", "e", "p_kPa", "u_kPa")  # in the order of the summary
 
 
 def compared_points(x_sim, x_exp, x_end=None) -> np.ndarray:
@@ -87,6 +70,7 @@ def configured_end(test) -> float | None:
 
 
 def simulated_column(sim: pd.DataFrame, name: str) -> np.ndarray | None:
+    """The simulated curve of a measured quantity (sigma_ratio from sigma_1, sigma_3), or None."""
     if name in sim:
         return sim[name].to_numpy(float)
     if name == "sigma_ratio" and {"sigma_1_kPa", "sigma_3_kPa"} <= set(sim):
@@ -120,26 +104,31 @@ def scoring_end(sim: pd.DataFrame, end: float | None = None, completed: bool | N
     return None
 
 
+def curve_errors(sim: pd.DataFrame, exp: pd.DataFrame, curves, end: float | None = None,
+                 completed: bool | None = True) -> dict[str, tuple[float | None, int]]:
+    """curve -> (NRMSE or None where it is undefined, number of measured points compared), scored
+    up to :func:`scoring_end` (end: the test's configured end, :func:`configured_end`; completed:
+    whether the run reached it)."""
+    xs, xe, x_end = abscissae(sim, exp, scoring_end(sim, end, completed) if len(sim) else end)
+    n = int(np.sum(compared_points(xs, xe, x_end))) if len(xs) else 0
+    out = {}
+    for c in curves:
+        ys = simulated_column(sim, c)
+        out[c] = (None, 0) if ys is None or not len(xs) else (nrmse_to_end(xs, ys, xe, exp[c].to_numpy(float), x_end), n)
+    return out
+
+
+def compared_quantities(exp: pd.DataFrame) -> list[str]:
+    """The measured quantities granlab run scores: q (else sigma_1/sigma_3), eps_v (else e), p, u."""
+    return [name for name in QUANTITIES if name in exp
+            and not (name == "sigma_ratio" and "q_kPa" in exp) and not (name == "e" and "eps_v" in exp)]
+
+
 def compare(sim: pd.DataFrame, exp: pd.DataFrame, cyclic: bool = False, end: float | None = None,
             completed: bool | None = None) -> dict:
-    """NRMSE per quantity measured and simulated (q or sigma_ratio; eps_v or e; p, u), scored
-    up to :func:`scoring_end` (end: the test's configured end, :func:`configured_end`;
-    completed: whether the run reached it)."""
+    """NRMSE per quantity measured and simulated (:func:`compared_quantities`), scored up to
+    :func:`scoring_end`; a quantity whose NRMSE is undefined is left out."""
     if cyclic or len(exp) < 2 or len(sim) < 1:
         return {}
-    xs, xe, x_end = abscissae(sim, exp, scoring_end(sim, end, completed))
-    out = {}
-    for name in ("q_kPa", "sigma_ratio", "eps_v", "e", "p_kPa", "u_kPa"):
-        if name == "sigma_ratio" and "q_kPa" in exp:
-            continue
-        if name == "e" and "eps_v" in exp:
-            continue
-        if name not in exp:
-            continue
-        ys = simulated_column(sim, name)
-        if ys is None:
-            continue
-        v = nrmse_to_end(xs, ys, xe, exp[name].to_numpy(float), x_end)
-        if v is not None:
-            out[name] = v
-    return out
+    names = [c for c in compared_quantities(exp) if simulated_column(sim, c) is not None]
+    return {c: v for c, (v, _) in curve_errors(sim, exp, names, end, completed).items() if v is not None}

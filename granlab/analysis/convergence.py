@@ -44,10 +44,7 @@ class Sweep:
 
 
 def _with_numerics(cfg: C.Config, test: C.TestConfig, **num) -> tuple[C.Config, C.TestConfig]:
-    data = C.canonical(cfg)
-    data["numerics"].update(num)
-    data["tests"] = [t for t in data["tests"] if t["name"] == test.name]
-    new = C.config_from_dict(data)
+    new = cfg.updated_copy(numerics=num, tests=[test.name])
     return new, new.tests[0]
 
 

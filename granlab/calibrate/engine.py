@@ -30,12 +30,13 @@ from .. import config as C
 from .executor import Executor
 from .objective import FAILED, start_unit, values_of
 from .schema import Problem
+from ..errors import GranlabError
 
 CHECKPOINT = "checkpoint.pkl"
 FORMAT = 1
 
 
-class CheckpointError(ValueError):
+class CheckpointError(GranlabError, ValueError):
     """A checkpoint that cannot be resumed (one line)."""
 
 

@@ -27,7 +27,7 @@ import traceback
 import numpy as np
 
 from .. import config as C
-from ..analysis.compare import abscissae, compared_points, configured_end, nrmse_to_end, scoring_end, simulated_column
+from ..analysis.compare import configured_end, curve_errors
 from ..driver import run_test
 from .schema import Problem
 
@@ -51,24 +51,8 @@ def sand_with(problem: Problem, values: dict[str, float]) -> dict:
 
 
 def config_with(problem: Problem, values: dict[str, float]) -> C.Config:
-    d = C.canonical(problem.base)
-    d["sand"] = sand_with(problem, values)
-    cfg = C.config_from_dict(d, f"{problem.path} (candidate)")
-    cfg._base_dir = problem.base.base_dir
-    return cfg
-
-
-def curve_errors(sim, exp, curves, end=None, completed=True) -> dict[str, tuple[float | None, int]]:
-    """curve -> (NRMSE or None where it is undefined, number of measured points compared);
-    end: the test's configured end in axial strain (compare.configured_end), completed: whether
-    the run reached it (compare.scoring_end)."""
-    xs, xe, x_end = abscissae(sim, exp, scoring_end(sim, end, completed) if len(sim) else end)
-    n = int(np.sum(compared_points(xs, xe, x_end))) if len(xs) else 0
-    out = {}
-    for c in curves:
-        ys = simulated_column(sim, c)
-        out[c] = (None, 0) if ys is None or not len(xs) else (nrmse_to_end(xs, ys, xe, exp[c].to_numpy(float), x_end), n)
-    return out
+    """The base run config with the candidate's sand (ConfigError where a value is out of range)."""
+    return problem.base.updated_copy(f"{problem.path} (candidate)", sand=sand_with(problem, values))
 
 
 def combine(per_curve: dict[str, dict[str, tuple[float, int]]], weights: dict[str, float], form: str) -> tuple[float, dict]:

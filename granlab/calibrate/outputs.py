@@ -11,9 +11,8 @@ import pandas as pd
 import yaml
 
 from .. import __version__
-from ..io import FLOAT_FORMAT, write_csv, write_summary
-from ..analysis.compare import configured_end
-from .objective import OK, config_with, curve_errors, sand_with
+from ..io import FLOAT_FORMAT
+from .objective import OK, config_with, sand_with
 from .schema import Problem
 
 
@@ -124,25 +123,15 @@ def write_best_fit(problem: Problem, row: dict, out: Path, pdf: bool = False) ->
     """Run the best set on every test at the calibration's numerics; write the granlab run files
     (CSV per test, summary.json with NRMSE) into out/best_fit and the programme figures with the
     experiments into out/best_fit/figures.  `granlab plot out/best_fit` redraws them."""
-    from ..driver import run_test
     from ..plot import programme_figures, save
+    from ..programme import run_programme
 
     values = {p.name: float(row[p.name]) for p in problem.params}
-    cfg = config_with(problem, values)
     fit = out / "best_fit"
     fit.mkdir(parents=True, exist_ok=True)
-    results, per_test, data = [], {}, {}
-    for t in cfg.tests:
-        res = run_test(cfg, t)
-        write_csv(res, fit / f"{t.name}.csv")
-        results.append(res)
-        data[t.name] = res.data
-        errs = curve_errors(res.data, problem.experiments[t.name], [c for c in problem.spec.curves],
-                            configured_end(t), res.completed)
-        per_test[t.name] = {"experiment": str(cfg.experiment_path(t).resolve()),
-                            "experiment_mapping": t.experiment.model_dump(),
-                            "nrmse": {c: e for c, (e, _) in errs.items() if e is not None}}
-    summary = write_summary(cfg, results, fit, per_test=per_test,
-                            extra={"calibration": {"config": problem.path, "objective": row["objective"],
-                                                   "parameters": values}})
-    return save(programme_figures(summary, data, problem.experiments), fit / "figures", pdf=pdf)
+    prog = run_programme(config_with(problem, values), out=fit, curves=list(problem.spec.curves),
+                         experiments=problem.experiments,
+                         extra={"calibration": {"config": problem.path, "objective": row["objective"],
+                                                "parameters": values}})
+    data = {r.name: r.data for r in prog.results}
+    return save(programme_figures(prog.summary, data, problem.experiments), fit / "figures", pdf=pdf)

@@ -144,78 +144,70 @@ def _inside(v: float, b) -> bool:
     return (v >= lo if loi else v > lo) and (v <= hi if hii else v < hi)
 
 
-def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Problem:
-    """Read and check a calibration config; load its run config, sand and experiments."""
-    from ..experiments import load_experiment
-
-    path = Path(path)
-    src = str(path)
-    data = C._read_yaml(path)
-    try:
-        spec = CalibrationConfig.model_validate(data)
-    except ValidationError as err:
-        raise C.ConfigError("\n".join(C._pydantic_lines(err, src, CalibrationConfig, data))) from None
-    base_dir = path.resolve().parent
-    errors: list[str] = []
-
-    # the run config with its tests and experiments
+def _run_config(spec: CalibrationConfig, src: str, base_dir: Path) -> tuple[C.Config, Path]:
+    """The run config the calibration names (its tests carry the experiments), and its path."""
     rc_path = base_dir / spec.run_config
     if not rc_path.is_file():
         raise C.ConfigError(f"{src}: run_config: file {rc_path} not found; allowed: a granlab run config "
                             f"(path relative to {base_dir})")
     try:
-        run_cfg = C.load_config(rc_path)
+        return C.load_config(rc_path), rc_path
     except C.ConfigError as exc:
         raise C.ConfigError(f"{src}: run_config: {exc}") from None
 
-    # the starting sand
-    if spec.sand is not None:
-        try:
-            sp = C.find_sand(spec.sand, base_dir)
-        except FileNotFoundError as exc:
-            raise C.ConfigError(f"{src}: sand: {exc}") from None
-        sand_data = C._read_yaml(sp)
-        C.load_sand(sp)  # one-line errors of the sand file itself
-        sand_path = str(sp)
-    else:
-        sand_data = run_cfg.sand.model_dump(mode="json", by_alias=True, exclude_unset=True)
-        sand_path = f"{rc_path} (sand of the run config)"
-    sand = C.Sand.model_validate(sand_data)
-    sand_values = sand.parameters.model_dump(by_alias=True)
 
-    # free parameters: names, bounds inside the sand field's range, start inside the bounds
-    params = []
-    for name, ps in spec.parameters.items():
-        loc = f"parameters.{name}"
-        if name not in FREE_PARAMETERS:
-            errors.append(f"{src}: {loc}: unknown sand parameter; allowed: {', '.join(FREE_PARAMETERS)}")
-            continue
-        b = _field_bounds("lambda_" if name == "lambda" else name)
-        rtxt = _range_text(b)
-        bad = False
-        for which in ("lower", "upper"):
-            v = getattr(ps, which)
-            if not math.isfinite(v) or not _inside(v, b):
-                errors.append(f"{src}: {loc}.{which}: {v:g} is outside the allowed range of {name}, {rtxt}")
-                bad = True
-        if bad:
-            continue
-        if not ps.lower < ps.upper:
-            errors.append(f"{src}: {loc}: lower ({ps.lower:g}) must be below upper ({ps.upper:g}); "
-                          f"allowed: lower < upper within {rtxt}")
-            continue
-        if ps.scale == "log" and ps.lower <= 0:
-            errors.append(f"{src}: {loc}.lower: log scale needs lower > 0, got {ps.lower:g}; allowed: (0, {ps.upper:g})")
-            continue
-        start = ps.start if ps.start is not None else float(sand_values[name])
-        if not ps.lower <= start <= ps.upper:
-            origin = "start" if ps.start is not None else f"start (from the sand {sand_path})"
-            errors.append(f"{src}: {loc}.start: {origin} {start:g} is outside the bounds; "
-                          f"allowed: [{ps.lower:g}, {ps.upper:g}]")
-            continue
-        params.append(Parameter(name, float(ps.lower), float(ps.upper), ps.scale, float(start)))
+def _starting_sand(spec: CalibrationConfig, src: str, base_dir: Path, run_cfg: C.Config,
+                   rc_path: Path) -> tuple[dict, str]:
+    """(the starting sand as written, where it comes from): the calibration's sand, else the run config's."""
+    if spec.sand is None:
+        return (run_cfg.sand.model_dump(mode="json", by_alias=True, exclude_unset=True),
+                f"{rc_path} (sand of the run config)")
+    try:
+        sp = C.find_sand(spec.sand, base_dir)
+    except FileNotFoundError as exc:
+        raise C.ConfigError(f"{src}: sand: {exc}") from None
+    sand_data = C._read_yaml(sp)
+    C.load_sand(sp)  # one-line errors of the sand file itself
+    return sand_data, str(sp)
 
-    # curves and weights
+
+def _free_parameter(name: str, ps: ParameterSpec, src: str, sand_values: dict, sand_path: str,
+                    errors: list[str]) -> Parameter | None:
+    """One free parameter: a known name, bounds inside the sand field's range, start inside the
+    bounds; None (and a line in errors) where not."""
+    loc = f"parameters.{name}"
+    if name not in FREE_PARAMETERS:
+        errors.append(f"{src}: {loc}: unknown sand parameter; allowed: {', '.join(FREE_PARAMETERS)}")
+        return None
+    b = _field_bounds("lambda_" if name == "lambda" else name)
+    rtxt = _range_text(b)
+    bad = False
+    for which in ("lower", "upper"):
+        v = getattr(ps, which)
+        if not math.isfinite(v) or not _inside(v, b):
+            errors.append(f"{src}: {loc}.{which}: {v:g} is outside the allowed range of {name}, {rtxt}")
+            bad = True
+    if bad:
+        return None
+    if not ps.lower < ps.upper:
+        errors.append(f"{src}: {loc}: lower ({ps.lower:g}) must be below upper ({ps.upper:g}); "
+                      f"allowed: lower < upper within {rtxt}")
+        return None
+    if ps.scale == "log" and ps.lower <= 0:
+        errors.append(f"{src}: {loc}.lower: log scale needs lower > 0, got {ps.lower:g}; allowed: (0, {ps.upper:g})")
+        return None
+    start = ps.start if ps.start is not None else float(sand_values[name])
+    if not ps.lower <= start <= ps.upper:
+        origin = "start" if ps.start is not None else f"start (from the sand {sand_path})"
+        errors.append(f"{src}: {loc}.start: {origin} {start:g} is outside the bounds; "
+                      f"allowed: [{ps.lower:g}, {ps.upper:g}]")
+        return None
+    return Parameter(name, float(ps.lower), float(ps.upper), ps.scale, float(start))
+
+
+def _curve_problems(spec: CalibrationConfig, src: str) -> list[str]:
+    """One line per unknown curve or bad weight, or for no weight > 0."""
+    errors = []
     for cname, w in spec.curves.items():
         if cname not in CURVES:
             errors.append(f"{src}: curves.{cname}: unknown curve; allowed: {', '.join(CURVES)}")
@@ -225,26 +217,37 @@ def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Pr
         errors.append(f"{src}: curves: every weight is zero; allowed: at least one weight > 0")
     if not spec.curves:
         errors.append(f"{src}: curves: empty; allowed: one or more of {', '.join(CURVES)} with weights")
+    return errors
 
-    # tests: selection, experiments, no cyclic steps
+
+def _chosen_tests(spec: CalibrationConfig, src: str, run_cfg: C.Config, rc_path: Path, errors: list[str]) -> list:
+    """The tests to fit: those named (each once, each with an experiment), else all with an experiment."""
     by_name = {t.name: t for t in run_cfg.tests}
     if spec.tests is None:
         chosen = [t for t in run_cfg.tests if t.experiment is not None]
         if not chosen:
             errors.append(f"{src}: tests: the run config {rc_path} has no test with an experiment; "
                           f"allowed: tests with experiment: entries")
-    else:
-        chosen = []
-        for i, n in enumerate(spec.tests):
-            if n not in by_name:
-                errors.append(f"{src}: tests[{i}]: unknown test {n!r}; allowed: {', '.join(by_name)}")
-            elif by_name[n].experiment is None:
-                errors.append(f"{src}: tests[{i}]: test {n!r} has no experiment in {rc_path}; allowed: "
-                              f"{', '.join(k for k, t in by_name.items() if t.experiment is not None) or 'none'}")
-            elif n in [t.name for t in chosen]:
-                errors.append(f"{src}: tests[{i}]: test {n!r} is listed twice")
-            else:
-                chosen.append(by_name[n])
+        return chosen
+    chosen = []
+    for i, n in enumerate(spec.tests):
+        if n not in by_name:
+            errors.append(f"{src}: tests[{i}]: unknown test {n!r}; allowed: {', '.join(by_name)}")
+        elif by_name[n].experiment is None:
+            errors.append(f"{src}: tests[{i}]: test {n!r} has no experiment in {rc_path}; allowed: "
+                          f"{', '.join(k for k, t in by_name.items() if t.experiment is not None) or 'none'}")
+        elif n in [t.name for t in chosen]:
+            errors.append(f"{src}: tests[{i}]: test {n!r} is listed twice")
+        else:
+            chosen.append(by_name[n])
+    return chosen
+
+
+def _measurements(spec: CalibrationConfig, src: str, run_cfg: C.Config, chosen: list,
+                  errors: list[str]) -> dict[str, pd.DataFrame]:
+    """test name -> measured curves of each chosen monotonic test, with every weighted curve measured."""
+    from ..experiments import load_experiment
+
     experiments: dict[str, pd.DataFrame] = {}
     wanted = [c for c, w in spec.curves.items() if c in CURVES and w > 0]
     for t in chosen:
@@ -260,18 +263,33 @@ def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Pr
                 errors.append(f"{src}: curves.{c}: the experiment of test {t.name!r} has no {c}; allowed: "
                               f"{', '.join(have) or 'none'}")
         experiments[t.name] = df
+    return experiments
+
+
+def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Problem:
+    """Read and check a calibration config; load its run config, sand and experiments."""
+    path = Path(path)
+    src = str(path)
+    data = C._read_yaml(path)
+    try:
+        spec = CalibrationConfig.model_validate(data)
+    except ValidationError as err:
+        raise C.ConfigError("\n".join(C._pydantic_lines(err, src, CalibrationConfig, data))) from None
+    base_dir = path.resolve().parent
+    run_cfg, rc_path = _run_config(spec, src, base_dir)
+    sand_data, sand_path = _starting_sand(spec, src, base_dir, run_cfg, rc_path)
+    sand_values = C.Sand.model_validate(sand_data).parameters.model_dump(by_alias=True)
+    errors: list[str] = []
+    params = [p for name, ps in spec.parameters.items()
+              if (p := _free_parameter(name, ps, src, sand_values, sand_path, errors)) is not None]
+    errors += _curve_problems(spec, src)
+    chosen = _chosen_tests(spec, src, run_cfg, rc_path, errors)
+    experiments = _measurements(spec, src, run_cfg, chosen, errors)
     if errors:
         raise C.ConfigError("\n".join(errors))
-
     # the base run config: starting sand, selected tests, numerics override
-    d = C.canonical(run_cfg)
-    d["sand"] = sand_data
-    d["tests"] = [tt for tt in d["tests"] if tt["name"] in experiments]
-    num = dict(d["numerics"])
-    for override in (spec.numerics, numerics_extra):
-        num.update(override or {})
-    d["numerics"] = num
-    base = C.config_from_dict(d, f"{src} (run config {rc_path} with the calibration's sand and numerics)")
-    base._base_dir = run_cfg.base_dir
+    base = run_cfg.updated_copy(f"{src} (run config {rc_path} with the calibration's sand and numerics)",
+                                sand=sand_data, numerics={**(spec.numerics or {}), **(numerics_extra or {})},
+                                tests=list(experiments))
     return Problem(path=src, spec=spec, base=base, sand_data=sand_data, sand_path=sand_path,
                    params=tuple(params), experiments=experiments)

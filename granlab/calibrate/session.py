@@ -6,14 +6,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from ..errors import EXIT_INTERRUPTED, GranlabError
 from . import engine as E
 from . import outputs as O
 from .executor import make_executor
 from .schema import Problem, load_calibration
 
 
-class Interrupted(Exception):
+class Interrupted(GranlabError):
     """Ctrl-C: the checkpoint of the last complete generation is on disk."""
+
+    exit_code = EXIT_INTERRUPTED
 
     def __init__(self, message: str, state: E.State | None):
         super().__init__(message)

@@ -14,6 +14,7 @@ import numba as nb
 import numpy as np
 
 from ..micromech.homogenize import Control, IncrementFailure
+from ..errors import SimulationFailure
 
 
 @dataclass(frozen=True)
@@ -27,7 +28,7 @@ class Restriction:
         return np.any(self.M != 0, axis=1)
 
 
-class ControlFailure(RuntimeError):
+class ControlFailure(SimulationFailure):
     """``final``: no smaller increment can succeed (IncrementFailure.final)."""
 
     def __init__(self, reason: str, final: bool = False):

@@ -25,6 +25,7 @@ from ..micromech import IncrementFailure, Material, MaterialError, Numerics
 from ..micromech.voigt import eps_q_invariant, q_invariant
 from . import paths as P
 from .control import ControlFailure, solve_mixed
+from ..errors import SimulationFailure
 
 COMPLETED, LIQUEFIED, FAILED = "completed", "liquefied", "failed"
 
@@ -56,7 +57,7 @@ def reason_class(reason: str) -> str:
     return r[:140]
 
 
-class TestFailure(RuntimeError):
+class TestFailure(SimulationFailure):
     def __init__(self, step: int, kind: str, q: dict, reason: str):
         self.step, self.kind, self.q, self.reason = step, kind, q, reason
         super().__init__(

@@ -43,6 +43,8 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from ..errors import SimulationFailure
+
 COMPLEX_STEP = 1e-30
 
 _jit = nb.njit(cache=True, nogil=True)
@@ -103,7 +105,7 @@ class ContactParams:
                          c * self.f_ref ** self.ne, float(self.analytic)])
 
 
-class ContactFailure(RuntimeError):
+class ContactFailure(SimulationFailure):
     """The contact integration could not proceed (reason in the message).  ``final``: the
     committed state itself has a contact past the limit point of its force-slip law, which no
     smaller increment can pass."""

@@ -22,6 +22,7 @@ import numba as nb
 import numpy as np
 
 from .contact import ContactFailure, ContactParams, _solve_small, integrate_with_tangent
+from ..errors import SimulationFailure
 
 _LOG = logging.getLogger(__name__)  # debug: the Newton of each increment (logging.DEBUG)
 
@@ -78,7 +79,7 @@ class SolveInfo:
     reason: str = ""
 
 
-class IncrementFailure(RuntimeError):
+class IncrementFailure(SimulationFailure):
     """An increment that could not be solved; ``final`` where no smaller one can be (a contact
     of the committed state past its limit point)."""
 

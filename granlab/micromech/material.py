@@ -26,12 +26,13 @@ from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_c
 from .increment import BORDERED_TANGENT, FALLBACK, c_of, solve_fast
 from .state import State
 from .voigt import to_tensor, to_voigt
+from ..errors import GranlabError
 
 KPA = 1e-3  # MPa per kPa
 _EYE6, _ZERO6 = np.eye(6), np.zeros(6)
 
 
-class MaterialError(ValueError):
+class MaterialError(GranlabError, ValueError):
     """Parameters or a state the model cannot represent (message names what and why)."""
 
 

@@ -1,0 +1,5 @@
+"""``python -m granlab.cli``: the granlab command line."""
+
+from . import app
+
+app()
