@@ -120,13 +120,7 @@ def sand_dict(name_or_path, **params) -> dict:
 
 def run_config(cfg_path: Path, sand: dict, tests=None):
     """Run a config's tests with another sand; -> {name: (test, Result)}."""
-    cfg = C.load_config(cfg_path)
-    data = C.canonical(cfg)
-    data["sand"] = sand
-    if tests is not None:
-        data["tests"] = [t for t in data["tests"] if t["name"] in tests]
-    new = C.config_from_dict(data, source=str(cfg_path))
-    new._base_dir = cfg._base_dir
+    new = C.load_config(cfg_path).updated_copy(str(cfg_path), sand=sand, tests=tests)
     return new, {t.name: (t, run_test(new, t)) for t in new.tests}
 
 

@@ -238,6 +238,28 @@ def test_run_short_quickstart(tmp_path, runner):
     assert f"results in {out}/" in res.stdout
 
 
+def test_run_test_option_runs_only_the_named_test(tmp_path, runner, hostun_sand):
+    cfg = inline_config(hostun_sand)
+    cfg["tests"].append(copy.deepcopy(cfg["tests"][0]) | {"name": "t2", "initial": {"p_kPa": 200, "e0": 0.6}})
+    cfg_path = write_yaml(tmp_path / "two.yaml", cfg)
+    out = tmp_path / "out"
+
+    res = runner.invoke(app, ["run", str(cfg_path), "--out", str(out), "--test", "t2"])
+
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in out.iterdir()) == ["summary.json", "t2.csv"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert [t["name"] for t in summary["tests"]] == ["t2"]
+    _, df = read_result_csv(out / "t2.csv")
+    assert df["p_kPa"].iloc[0] == pytest.approx(200.0)  # the second test's initial state, not the first's
+    rows = [ln.split()[0] for ln in res.stdout.splitlines()[2:] if ln.startswith("t")]
+    assert rows == ["t2"]
+    # an unknown name: refused, nothing written
+    res = runner.invoke(app, ["run", str(cfg_path), "--out", str(tmp_path / "out2"), "--test", "t3"])
+    assert res.exit_code == 2 and "--test: unknown test(s) t3; allowed: t1, t2" in res.stderr
+    assert not (tmp_path / "out2").exists()
+
+
 # --------------------------------------------- 3. optional CSV columns
 def _run_single(tmp_path, runner, cfg, name="hostun_dense_p100"):
     cfg_path = write_yaml(tmp_path / "cfg.yaml", cfg)
