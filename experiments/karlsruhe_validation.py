@@ -5,11 +5,10 @@ drained tests and the undrained TMU1-12, each against its measurement.
     python experiments/karlsruhe_validation.py SAND.yaml [--out DIR] [--workers N]
 
 Per test: NRMSE of q and eps_v (drained) or of q and p' (undrained) against axial strain
-(granlab.programme and granlab.analysis.compare, the metric of granlab run and calibrate: RMS of simulation minus
+(granlab.programme, the runner and metric of granlab run and calibrate: RMS of simulation minus
 measurement at the measured strains up to the test's configured end, a simulation that stopped
 early counting with its last value, divided by the measured range of the whole curve), and the
-mean of the two.  Per group:
-the medians.  Writes DIR/validation.csv and DIR/validation.md; prints the table.
+mean of the two.  Per group: the medians.  Writes DIR/validation.csv and DIR/validation.md; prints the table.
 The reserved TMU-MT-AP series is not used.
 """
 

@@ -412,7 +412,7 @@ class Config(_Strict):
         return self
 
 
-class _LocErrors(ValueError):
+class _LocErrors(GranlabError, ValueError):
     """Problems found after the fields validated: (location, message) each, one line each."""
 
     def __init__(self, items: list[tuple[tuple, str]]):
