@@ -44,10 +44,7 @@ class Sweep:
 
 
 def _with_numerics(cfg: C.Config, test: C.TestConfig, **num) -> tuple[C.Config, C.TestConfig]:
-    data = C.canonical(cfg)
-    data["numerics"].update(num)
-    data["tests"] = [t for t in data["tests"] if t["name"] == test.name]
-    new = C.config_from_dict(data)
+    new = cfg.updated_copy(numerics=num, tests=[test.name])
     return new, new.tests[0]
 
 
@@ -141,16 +138,12 @@ def work_precision_figure(df: pd.DataFrame, test: str):
     """Error against run time (log-log), a line per direction rule and step control:
     (a) against the reference rule (direction-rule and time-integration error together),
     (b) against each rule's own fine reference (time-integration error alone)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..plot import subplots
 
     panels = [("err_q_max", "(a) against the reference rule")]
     if "int_err_q_max" in df:
         panels.append(("int_err_q_max", "(b) against the same rule's fine reference"))
-    fig, axes = plt.subplots(1, len(panels), figsize=(6.0 * len(panels), 4.6), constrained_layout=True,
-                             squeeze=False)
+    fig, axes = subplots(1, len(panels), figsize=(6.0 * len(panels), 4.6), squeeze=False)
     d = df[df["test"] == test]
     d = d[d["equilibrium_tol"] == d["equilibrium_tol"].mode().iloc[0]]
     for ax, (col, title) in zip(axes[0], panels):

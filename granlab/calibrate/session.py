@@ -6,14 +6,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from ..errors import EXIT_INTERRUPTED, GranlabError
 from . import engine as E
 from . import outputs as O
 from .executor import make_executor
 from .schema import Problem, load_calibration
 
 
-class Interrupted(Exception):
+class Interrupted(GranlabError):
     """Ctrl-C: the checkpoint of the last complete generation is on disk."""
+
+    exit_code = EXIT_INTERRUPTED
 
     def __init__(self, message: str, state: E.State | None):
         super().__init__(message)
@@ -42,11 +45,8 @@ def write_outputs(problem: Problem, state: E.State, out: Path, final: bool) -> N
             + (f", {state.stop_reason}" if state.stop_reason else ", not finished"))
     O.write_best_sand(problem, best, out, line)
     if final:
-        import matplotlib.pyplot as plt
-
         fig = O.convergence_figure(problem, state.generations)
         fig.savefig(out / "convergence.png", dpi=130)
-        plt.close(fig)
 
 
 def calibrate(config: str | Path, out: str | Path | None = None, workers: int = 1, scheduler: str | None = None,

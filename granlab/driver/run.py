@@ -28,6 +28,7 @@ from ..micromech.voigt import eps_q_invariant, q_invariant
 from .control import ControlFailure, ControlInfo, solve_mixed
 from .steps import Context, StepKind, is_undrained, kind_of
 from .targets import Targets
+from ..errors import SimulationFailure
 
 COMPLETED, LIQUEFIED, FAILED = "completed", "liquefied", "failed"
 
@@ -78,7 +79,7 @@ def reason_class(reason: str) -> str:
     return r[:140]
 
 
-class TestFailure(RuntimeError):
+class TestFailure(SimulationFailure):
     """A test that cannot go on: the step, the state (quantities q) and the reason."""
 
     def __init__(self, step: int, kind: str, q: dict, reason: str):
