@@ -80,8 +80,7 @@ def general_solver(c):
     from granlab.driver.run import build_material
     from granlab.micromech import Material
     m = build_material(c, c.tests[0])
-    return Material.from_params(omega=m.omega, numerics=dataclasses.replace(m.numerics, compiled=False),
-                                **m.params.__dict__)
+    return Material.from_sand(m.params, m.fabric, m.omega, dataclasses.replace(m.numerics, compiled=False))
 
 
 def accuracy(res, ref):

@@ -121,7 +121,11 @@ def design(n_sets: int, scale: str, seed: int) -> list[tuple[str, int, dict]]:
 
 
 def critical_void_ratio(par: dict):
-    return lambda p: par["e_ref"] * math.exp(-par["lambda"] * (p / par.get("p_ref_kPa", 100.0)) ** par["xi"])
+    """e_c(p [kPa]) of a parameter set (YAML names; paper Eq. 7)."""
+    from granlab.micromech.critical_state import critical_void_ratio as e_c
+    from granlab.parameters import default
+
+    return lambda p: float(e_c(p, par["e_ref"], par["lambda"], par["xi"], par.get("p_ref_kPa", default("p_ref_kPa"))))
 
 
 def run_set(job) -> list[dict]:

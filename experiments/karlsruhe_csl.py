@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fit e_c = e_ref exp[-lambda (p/100 kPa)^xi] (paper Eq. 7) to the end states of
+"""Fit e_c = e_ref exp[-lambda (p/p_ref)^xi] (paper Eq. 7, p_ref = 100 kPa, the sands' default) to the end states of
 Karlsruhe drained tests (mean e and p over eps_a >= 20 %).  Prints the fitted constants.
 
     python experiments/karlsruhe_csl.py                 # TMD1-25: the provisional set
@@ -13,6 +13,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from granlab.experiments import load_experiment
+from granlab.micromech.critical_state import critical_void_ratio
+from granlab.parameters import default
 
 here = Path(__file__).resolve().parent / "karlsruhe_fine_sand"
 pts = []
@@ -25,7 +27,7 @@ p, e = np.array(pts).T
 
 
 def res(x):
-    return x[0] * np.exp(-x[1] * (p / 100.0) ** x[2]) - e
+    return critical_void_ratio(p, x[0], x[1], x[2], default("p_ref_kPa")) - e
 
 
 fit = least_squares(res, [1.0, 0.1, 0.5], bounds=([0.1, 1e-4, 0.01], [5, 10, 2]))

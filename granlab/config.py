@@ -16,98 +16,27 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
-import annotated_types as at
-
 import numpy as np
 import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from .experiments import safe_load_unique, yaml_where
 from .micromech import directions as dirs
 from .micromech import fabric as fab
+from .micromech.critical_state import bounding_ratios, critical_void_ratio
+from .parameters import (STRESS_MAX_KPA, Cap, Coordination, Fabric, Int, Num, Sand,  # noqa: F401 - the schema's names
+                         SandParameters, _no_bool, _Strict, field_range)
 
 
 class ConfigError(ValueError):
     """A config that cannot be used; ``str(err)`` is one line per problem."""
 
 
-# Bounds of the schema (documented in the README, "Bad input, budgets and output folders")
-STRESS_MAX_KPA = 1e5  # any stress of a config [kPa] (100 MPa: far beyond grain crushing)
+# Bounds of the schema (documented in the README, "Bad input, budgets and output folders"); STRESS_MAX_KPA,
+# the bound of any stress [kPa], is in granlab.parameters with the sand
 STRAIN_MAX = 0.5  # any strain target [-] (the driver's strain limit, granlab.driver.run.STRAIN_LIMIT)
 INCREMENTS_MAX = 100_000  # max_increments and general-step increments (minutes of run time at 1-2 ms each)
 STEP_KINDS = ("isotropic", "triaxial", "true_triaxial", "oedometric", "cyclic_triaxial", "general")
-
-
-def _no_bool(v):
-    """YAML reads yes/no/on/off/true/false as booleans, which pydantic would take as the numbers 1/0."""
-    if isinstance(v, bool):
-        raise ValueError(f"got {v!r}, a YAML boolean (yes/no/on/off/true/false), where a number is expected")
-    return v
-
-
-Num = Annotated[float, BeforeValidator(_no_bool)]  # a float field: finite (model config), never a boolean
-Int = Annotated[int, BeforeValidator(_no_bool)]
-
-
-class _Strict(BaseModel):
-    # finite numbers only: NaN and inf are refused everywhere (also inside lists and mappings)
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False)
-
-
-# --------------------------------------------------------------------- sand
-class Coordination(_Strict):
-    c0: Num = Field(13.28, gt=0, le=100, description="n_c = c0 - c1 e: constant c0 [-], range (0, 100] (CH papers)")
-    c1: Num = Field(8.0, ge=0, le=100, description="n_c = c0 - c1 e: slope c1 [-], range [0, 100] (CH papers)")
-
-
-class Cap(_Strict):
-    enabled: bool = Field(False, description="close the yield surface with the cap of paper Eq. 3")
-    n: Num = Field(20.0, gt=0, le=1000, description="cap shape exponent n [-], range (0, 1000] (SANISAND default)")
-    rho_c: Num = Field(0.01, gt=0, le=100, description="cap hardening df_n0 = f_n0 <d delta_n^p>/(rho_c l) [-], range (0, 100] (granlab choice)")
-    ocr: Num = Field(2.0, gt=1, le=1000, description="initial cap size f_n0 / f_n [-], range (1, 1000] (granlab choice)")
-
-
-class Fabric(_Strict):
-    a20: Num = Field(0.0, ge=-1.5, le=1.5, description="fabric parameter a20 of paper Eq. 1 [-]")
-    a22: Num = Field(0.0, ge=-1.0, le=1.0, description="fabric parameter a22 of paper Eq. 1 [-]")
-    b22: Num = Field(0.0, ge=-1.0, le=1.0, description="fabric parameter b22 of paper Eq. 1 [-]")
-
-
-class SandParameters(_Strict):
-    """The contact-law and critical-state parameters (model.md section 5)."""
-
-    kn0_N_per_mm: Num = Field(gt=0, le=1e7, description="k_n0: normal contact stiffness at f_ref [N/mm], range (0, 1e7]; paper Table 2")
-    ne: Num = Field(ge=0, lt=1, description="n_e: exponent of the normal stiffness law [-], range [0, 1); paper Table 2")
-    krR: Num = Field(gt=0, le=100, description="k_rR = k_r / k_n [-], range (0, 100]; paper Table 2")
-    phi_c_deg: Num = Field(gt=0, lt=90, description="phi_c: critical friction angle [deg], range (0, 90); paper Table 2")
-    e_ref: Num = Field(gt=0, le=5, description="e_ref: critical void ratio at p = 0 [-], range (0, 5]; paper Eq. 7")
-    lambda_: Num = Field(alias="lambda", gt=0, le=10, description="lambda: critical state line constant [-], range (0, 10]; paper Eq. 7")
-    xi: Num = Field(gt=0, le=2, description="xi: critical state line exponent [-], range (0, 2]; paper Eq. 7")
-    n_b: Num = Field(ge=0, le=20, description="n_b: bounding exponent [-], range [0, 20]; paper Eq. 6")
-    n_d: Num = Field(ge=0, le=20, description="n_d: dilatancy exponent [-], range [0, 20]; paper Eq. 6")
-    A_d: Num = Field(ge=0, le=100, description="A_d: dilatancy constant [-], range [0, 100]; paper Eq. 4")
-    h: Num = Field(gt=0, le=1e4, description="h: hardening constant of Eq. 5, range (0, 1e4]; [1/mm] with hardening_scale none, [-] with the others (h_eff = h times the scale; docs/hardening_scale.md)")
-    d50_mm: Num = Field(gt=0, le=100, description="d50: mean grain size = branch length l [mm], range (0, 100]; paper Table 1")
-    m: Num = Field(0.01, gt=0, lt=1, description="m: yield surface opening [-], range (0, 1); SANISAND value")
-    V: Num = Field(1000.0, ge=0, le=1e6, description="V: flow-rule exponent [-], range [0, 1e6]; SANISAND value")
-    X: Num = Field(0.0, ge=0, le=100, description="X: flow-rule constant [-], range [0, 100]; SANISAND value 0")
-    p_ref_kPa: Num = Field(100.0, gt=0, le=STRESS_MAX_KPA, description="p_ref: reference stress of Eq. 7 and f_ref = p_ref d50^2 [kPa], range (0, 1e5] (granlab choice)")
-    coordination: Coordination = Coordination()
-    cap: Cap = Cap()
-    hardening_scale: Literal["kn_over_fn", "none", "kr_over_fn", "m_kr_over_fn", "per_d50", "chang_hicher",
-                             "sanisand_b0"] = Field(
-        "kn_over_fn", description="h_eff [1/mm] of Eq. 5: kn_over_fn h k_n/f_n, none h, kr_over_fn h k_r/f_n, m_kr_over_fn "
-        "h m k_r/f_n, per_d50 h/d50, chang_hicher h (k_r/f_n)|1 - alpha.s/alpha_b|/alpha_b, sanisand_b0 h (f_ref/f_n)^(1/2)/d50 "
-        "(granlab choice; docs/model.md section 4.3)")
-    dilatancy_form: Literal["e_over_ec", "paper"] = Field(
-        "e_over_ec", description="alpha_c^d = alpha_c^c (e/e_c)^n_d (granlab choice) or (e_c/e)^n_d as printed ('paper')")
-
-
-class Sand(_Strict):
-    name: str = Field(description="name of the sand")
-    source: str = Field("", description="where the parameter values come from")
-    parameters: SandParameters
-    fabric: Fabric = Fabric()
 
 
 # -------------------------------------------------------------------- numerics
@@ -504,8 +433,8 @@ def peak_friction_deg(sand: Sand, e0: float, p_kPa: float) -> float:
     the bounding ratio alpha_c^b of paper Eq. 6 plus the yield-surface opening m, with the critical void ratio
     e_c = e_ref exp(-lambda (p/p_ref)^xi) of Eq. 7."""
     sp = sand.parameters
-    ec = sp.e_ref * math.exp(-sp.lambda_ * (p_kPa / sp.p_ref_kPa) ** sp.xi)
-    tb = (math.tan(math.radians(sp.phi_c_deg)) - sp.m) * (ec / e0) ** sp.n_b + sp.m
+    ec = critical_void_ratio(p_kPa, sp.e_ref, sp.lambda_, sp.xi, sp.p_ref_kPa)
+    tb = bounding_ratios(e0, ec, sp.phi_c_deg, sp.m, sp.n_b, sp.n_d, sp.dilatancy_form)[0] + sp.m
     return math.degrees(math.atan(max(tb, 0.0)))
 
 
@@ -720,22 +649,11 @@ def _walk(root, loc):
 
 
 def _bounds_text(f) -> str:
-    lo = hi = None
-    loi = hii = False
-    for m in f.metadata:
-        if isinstance(m, at.Gt):
-            lo, loi = m.gt, False
-        elif isinstance(m, at.Ge):
-            lo, loi = m.ge, True
-        elif isinstance(m, at.Lt):
-            hi, hii = m.lt, False
-        elif isinstance(m, at.Le):
-            hi, hii = m.le, True
-    if lo is None and hi is None:
+    lo, loi, hi, hii = field_range(f)
+    if lo == -math.inf and hi == math.inf:
         return ""
     g = lambda v: f"{v:g}"  # noqa: E731
-    return (f"range {'[' if loi else '('}{g(lo) if lo is not None else '-inf'}, "
-            f"{g(hi) if hi is not None else 'inf'}{']' if hii else ')'}")
+    return f"range {'[' if loi else '('}{g(lo)}, {g(hi)}{']' if hii else ')'}"
 
 
 def _allowed_text(f) -> str:

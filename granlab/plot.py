@@ -33,6 +33,8 @@ from matplotlib.legend_handler import HandlerTuple  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
 from .experiments import load_experiment  # noqa: E402
+from .micromech.critical_state import critical_void_ratio  # noqa: E402
+from .parameters import default  # noqa: E402
 
 LABELS = {
     "eps_a": "axial strain ε_a [%]", "eps_v": "volumetric strain ε_v [%] (compression +)",
@@ -481,7 +483,7 @@ def _csl_drawer(summary, data):
 
     def draw(ax, handles, labels):
         pp = np.geomspace(pmin / 2, pmax * 2, 100)
-        ec = sp["e_ref"] * np.exp(-sp["lambda"] * (pp / sp.get("p_ref_kPa", 100.0)) ** sp["xi"])
+        ec = critical_void_ratio(pp, sp["e_ref"], sp["lambda"], sp["xi"], sp.get("p_ref_kPa", default("p_ref_kPa")))
         handles.append(ax.plot(pp, ec, "k--", lw=1, zorder=1, label="critical state line (Eq. 7)")[0])
         labels.append("critical state line (Eq. 7)")
     return draw

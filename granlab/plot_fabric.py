@@ -19,6 +19,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .analysis import anisotropy as an  # noqa: E402
+from .micromech.critical_state import critical_void_ratio  # noqa: E402
+from .parameters import default  # noqa: E402
 
 PLANE_DEG = 20.0  # directions within this angle of the x1-x2 plane are drawn on the polar roses
 
@@ -146,8 +148,8 @@ def critical_state_figure(data: dict, title: str, sand_params: dict | None = Non
         a2.plot(pp, ecs, "k:", lw=1, label="e_c = 0.663 - 0.008 p'/p_a (seed DEM spheres)")
         a3.plot(np.log10(pp), ecs, kc, "k--", lw=1, label="seed critical state curve")
         if sand_params:
-            ecm = sand_params["e_ref"] * np.exp(-sand_params["lambda"] * (pp / sand_params.get("p_ref_kPa", 100.0))
-                                                ** sand_params["xi"])
+            ecm = critical_void_ratio(pp, sand_params["e_ref"], sand_params["lambda"], sand_params["xi"],
+                                      sand_params.get("p_ref_kPa", default("p_ref_kPa")))
             a2.plot(pp, ecm, "k-.", lw=1, label="e_c of the sand (paper Eq. 7)")
             a3.plot(np.log10(pp), ecm, kc, "k-.", lw=1, label="sand CSL with seed K_c")
     for a in (a1, a2):

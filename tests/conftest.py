@@ -9,10 +9,11 @@ import pytest
 
 from granlab.micromech import Material
 
-HOSTUN = dict(kn0=417, ne=0.04, krR=0.26, phi_c=31.3, e_ref=1.2, lam=0.43, xi=0.15, nb=1.31, nd=2.58,
-              A_d=0.66, h=5.34, d50=1.3)
-CAMBRIA = dict(kn0=25.4, ne=0.85, krR=4.09, phi_c=28.7, e_ref=2.54, lam=0.30, xi=0.48, nb=0.29, nd=1.81,
-               A_d=0.33, h=15.3, d50=1.42, a20=0.2)
+# sand parameters by their YAML names (configs/sands/*.yaml), for Material.from_params
+HOSTUN = {"kn0_N_per_mm": 417, "ne": 0.04, "krR": 0.26, "phi_c_deg": 31.3, "e_ref": 1.2, "lambda": 0.43,
+          "xi": 0.15, "n_b": 1.31, "n_d": 2.58, "A_d": 0.66, "h": 5.34, "d50_mm": 1.3}
+CAMBRIA = {"kn0_N_per_mm": 25.4, "ne": 0.85, "krR": 4.09, "phi_c_deg": 28.7, "e_ref": 2.54, "lambda": 0.30,
+           "xi": 0.48, "n_b": 0.29, "n_d": 1.81, "A_d": 0.33, "h": 15.3, "d50_mm": 1.42, "a20": 0.2}
 
 
 @pytest.fixture

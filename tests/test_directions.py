@@ -108,6 +108,7 @@ def test_local_frames_orthonormal():
 
 
 def test_geometry():
-    # N/V = 3 n_c / (pi d^3 (1+e)) with n_c = 13.28 - 8 e
-    assert F.coordination_number(0.6) == pytest.approx(8.48)
-    assert F.contacts_per_volume(0.6, 1.3) == pytest.approx(3 * 8.48 / (math.pi * 1.3**3 * 1.6))
+    # N/V = 3 n_c / (pi d^3 (1+e)) with n_c = c0 - c1 e (the schema's defaults c0 = 13.28, c1 = 8:
+    # tests/test_parameters.py)
+    assert F.coordination_number(0.6, 13.28, 8.0) == pytest.approx(8.48)
+    assert F.contacts_per_volume(0.6, 1.3, 13.28, 8.0) == pytest.approx(3 * 8.48 / (math.pi * 1.3**3 * 1.6))

@@ -39,7 +39,7 @@ from .conftest import HOSTUN
 
 def closed_form(mat: Material, e: float, kn: float, kr: float):
     NV = mat.contacts_per_volume(e)
-    l = mat.params.d50
+    l = mat.params.d50_mm
     K = NV * l**2 * kn / 9 * 1e3  # MPa -> kPa
     G = NV * l**2 * 5 * kn * kr / (6 * (2 * kr + 3 * kn)) * 1e3
     return K, G
@@ -63,7 +63,7 @@ def test_isotropic_elastic_moduli(krR, rule):
     Dexp[:3, :3] += np.eye(3) * 2 * G
     Dexp[3:, 3:] = np.eye(3) * 2 * G  # tensor shear strains: sigma_23 = 2 G eps_23
     # N/V at the end of the increment: + sigma_end (x) 1 d ln(N/V)(e_end) / d eps_v
-    c0, c1 = mat.params.coordination
+    c0, c1 = mat.params.coordination.c0, mat.params.coordination.c1
     e1 = e0 - (1 + e0) * np.sum(deps[:3])
     Dexp[:, :3] += sig[:, None] * (1 + e0) * (1 / (1 + e1) + c1 / (c0 - c1 * e1))
     # the rules integrate degree 4 exactly; the only error is the solver's (1e-9) and round-off

@@ -34,7 +34,7 @@ EXPERIMENTS = REPO / "experiments"
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "data"
 TMD2 = EXPERIMENTS / "karlsruhe_fine_sand" / "TMD2.csv"
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-HOSTUN_CSL = dict(e_ref=1.20, lam=0.43, xi=0.15, p_ref=100.0)   # configs/sands/hostun.yaml, paper Eq. 7
+HOSTUN_CSL = {"e_ref": 1.20, "lambda": 0.43, "xi": 0.15, "p_ref_kPa": 100.0}   # configs/sands/hostun.yaml, paper Eq. 7
 
 
 @pytest.fixture(autouse=True)
@@ -566,7 +566,7 @@ def test_plotted_data_equal_the_csv_data(mono_run):
         csl = _line(ax, "critical state line (Eq. 7)")
         assert csl.get_linestyle() == "--"
         p = np.asarray(csl.get_xdata(), float)
-        ec = HOSTUN_CSL["e_ref"] * np.exp(-HOSTUN_CSL["lam"] * (p / HOSTUN_CSL["p_ref"]) ** HOSTUN_CSL["xi"])
+        ec = HOSTUN_CSL["e_ref"] * np.exp(-HOSTUN_CSL["lambda"] * (p / HOSTUN_CSL["p_ref_kPa"]) ** HOSTUN_CSL["xi"])
         assert len(p) > 10 and np.allclose(csl.get_ydata(), ec, rtol=1e-12)
         assert p.min() < sim["p_kPa"].min() and p.max() > sim["p_kPa"].max()
         # at p = 100 kPa Eq. 7 gives 1.20 exp(-0.43)

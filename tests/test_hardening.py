@@ -18,7 +18,8 @@ AB = 0.5  # alpha_b
 def _params(scale, h):
     # V = 1e5: exp(-V m) underflows to 0, so with A_d = 0 the plastic normal flow is exactly zero
     return ContactParams(kn0=KN0, ne=NE, krR=KRR, f_ref=FREF, f_floor=1e-4 * FREF, m=M, A_d=0.0, h=h,
-                         V=1e5, X=0.0, l=D50, hardening=HARDENING_SCALES[scale])
+                         V=1e5, X=0.0, l=D50, hardening=HARDENING_SCALES[scale], cap=False, n_cap=20.0,
+                         rho_c=0.01, tol=1e-11, substeps=1)
 
 
 def _shear(scale, h, slip_total, n):
@@ -105,8 +106,7 @@ def test_every_scale_is_a_config_option_and_packed_code():
     from granlab import config as C
     allowed = C.SandParameters.model_fields["hardening_scale"].annotation.__args__
     assert set(allowed) == set(HARDENING_SCALES)
-    base = dict(kn0=417.0, ne=0.04, krR=0.26, phi_c=31.3, e_ref=1.2, lam=0.43, xi=0.15, nb=1.31, nd=2.58,
-                A_d=0.66, h=5.34, d50=1.3)
+    from .conftest import HOSTUN as base
     for name, code in HARDENING_SCALES.items():
         mat = Material.from_params(**base, hardening_scale=name)
         assert mat.packed[HMODE] == float(code)
@@ -120,7 +120,7 @@ def test_equivalent_scales_give_the_same_material_point():
     from .conftest import HOSTUN
     from .helpers import drained_triaxial
     ref = drained_triaxial(Material.from_params(**HOSTUN), 100.0, 0.6, 2e-3, 10)
-    h, krR, m, d50 = HOSTUN["h"], HOSTUN["krR"], HOSTUN.get("m", 0.01), HOSTUN["d50"]
+    h, krR, m, d50 = HOSTUN["h"], HOSTUN["krR"], HOSTUN.get("m", 0.01), HOSTUN["d50_mm"]
     for scale, hh in (("kr_over_fn", h / krR), ("m_kr_over_fn", h / (m * krR))):
         other = drained_triaxial(Material.from_params(**{**HOSTUN, "hardening_scale": scale, "h": hh}), 100.0, 0.6, 2e-3, 10)
         np.testing.assert_allclose(other, ref, rtol=1e-9, atol=1e-9)

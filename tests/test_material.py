@@ -22,7 +22,7 @@ def test_constraints_hold_at_every_increment(nv_update):
     cp = hostun.coupling
     for prev, st in zip(states[:-1], states[1:]):
         NV = hostun.contacts_per_volume(st.e if nv_update == "implicit" else prev.e)
-        c = 1.0 / (NV * hostun.params.d50)
+        c = 1.0 / (NV * hostun.params.d50_mm)
         f = np.concatenate([st.fn[:, None], st.fr], axis=1)
         f_loc = np.einsum("aij,j->ai", c * cp.L, st.sigma)
         # equilibrium tolerance 1e-9 of max |R| / mean f_n
@@ -162,8 +162,7 @@ def test_compiled_increment_equals_the_general_solver(steps):
     out = []
     for compiled in (True, False):
         m = build_material(cfg, cfg.tests[0])
-        m = Material.from_params(omega=m.omega, numerics=dataclasses.replace(m.numerics, compiled=compiled),
-                                 **m.params.__dict__)
+        m = Material.from_sand(m.params, m.fabric, m.omega, dataclasses.replace(m.numerics, compiled=compiled))
         res = run_test(cfg, cfg.tests[0], material=m)
         assert res.status == "completed", res.reason
         out.append(res)

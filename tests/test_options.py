@@ -17,12 +17,12 @@ def test_coordination_option_sets_the_bulk_modulus(co):
     r = (N/V)(e_end) / (N/V)(e0) (tests/test_elastic.py), computed here from c0, c1 alone."""
     e0, ev, p0 = 0.6, 3e-6, 100.0
     d = np.array([ev / 3] * 3 + [0, 0, 0])
-    mat = Material.from_params(**{**HOSTUN, "ne": 0.0, "coordination": co})
+    mat = Material.from_params(**{**HOSTUN, "ne": 0.0, "coordination": {"c0": co[0], "c1": co[1]}})
     st = mat.initial_state([p0] * 3 + [0.0] * 3, e0)
     sig, _, _, _ = mat.update(st, d)
-    nv = lambda e: 3 * (co[0] - co[1] * e) / (np.pi * HOSTUN["d50"] ** 3 * (1 + e))  # noqa: E731
+    nv = lambda e: 3 * (co[0] - co[1] * e) / (np.pi * HOSTUN["d50_mm"] ** 3 * (1 + e))  # noqa: E731
     r = nv(e0 - (1 + e0) * ev) / nv(e0)
-    K0 = nv(e0) * HOSTUN["d50"] ** 2 * HOSTUN["kn0"] / 9 * 1e3  # kPa
+    K0 = nv(e0) * HOSTUN["d50_mm"] ** 2 * HOSTUN["kn0_N_per_mm"] / 9 * 1e3  # kPa
     assert np.mean(sig[:3]) == pytest.approx(r * p0 + r * K0 * ev, rel=1e-9)
 
 
@@ -67,4 +67,4 @@ def test_cap_yields_in_isotropic_compression():
     assert post.mean() > 3 * pre.mean()
     # the yield point sits at p = 2 p0: the slope changes between 190 and 210 kPa
     mat = build_material(cfg, cfg.tests[0])
-    assert mat.params.cap and mat.params.ocr == 2.0
+    assert mat.params.cap.enabled and mat.params.cap.ocr == 2.0

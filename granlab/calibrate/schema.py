@@ -15,16 +15,20 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-import annotated_types as at
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .. import config as C
 
 CURVES = ("q_kPa", "sigma_ratio", "eps_v", "e", "p_kPa", "u_kPa")
-# sand parameters that are plain numbers of the `parameters:` block (YAML names)
-FREE_PARAMETERS = ("kn0_N_per_mm", "ne", "krR", "phi_c_deg", "e_ref", "lambda", "xi", "n_b", "n_d", "A_d", "h",
-                   "d50_mm", "m", "V", "X", "p_ref_kPa")
+
+
+def free_parameters(model: type[BaseModel] = C.SandParameters) -> tuple[str, ...]:
+    """The YAML names of a sand schema's plain-number fields: what a calibration may free."""
+    return tuple(f.alias or n for n, f in model.model_fields.items() if f.annotation is float)
+
+
+FREE_PARAMETERS = free_parameters()  # kn0_N_per_mm, ne, ..., p_ref_kPa: derived from the schema
 
 
 class _Strict(BaseModel):
@@ -120,17 +124,8 @@ def _field_bounds(name: str) -> tuple[float, bool, float, bool]:
     """(lo, lo_inclusive, hi, hi_inclusive) of a sand parameter from its pydantic metadata."""
     fields = C.SandParameters.model_fields
     f = next(fi for n, fi in fields.items() if n == name or fi.alias == name)
-    lo, loi, hi, hii = -math.inf, False, math.inf, False
-    for m in f.metadata:
-        if isinstance(m, at.Gt):
-            lo, loi = float(m.gt), False
-        elif isinstance(m, at.Ge):
-            lo, loi = float(m.ge), True
-        elif isinstance(m, at.Lt):
-            hi, hii = float(m.lt), False
-        elif isinstance(m, at.Le):
-            hi, hii = float(m.le), True
-    return lo, loi, hi, hii
+    lo, loi, hi, hii = C.field_range(f)
+    return float(lo), loi, float(hi), hii
 
 
 def _range_text(b) -> str:

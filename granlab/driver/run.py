@@ -124,22 +124,12 @@ class Result:
         return df
 
 
-def sand_kwargs(sand: C.Sand, fabric: C.Fabric) -> dict:
-    sp = sand.parameters
-    return dict(
-        kn0=sp.kn0_N_per_mm, ne=sp.ne, krR=sp.krR, phi_c=sp.phi_c_deg, e_ref=sp.e_ref, lam=sp.lambda_,
-        xi=sp.xi, nb=sp.n_b, nd=sp.n_d, A_d=sp.A_d, h=sp.h, d50=sp.d50_mm, a20=fabric.a20, a22=fabric.a22,
-        b22=fabric.b22, m=sp.m, V=sp.V, X=sp.X, p_ref_kPa=sp.p_ref_kPa,
-        coordination=(sp.coordination.c0, sp.coordination.c1), cap=sp.cap.enabled, n_cap=sp.cap.n,
-        rho_c=sp.cap.rho_c, ocr=sp.cap.ocr, hardening_scale=sp.hardening_scale, dilatancy_form=sp.dilatancy_form)
-
-
 def build_material(cfg: C.Config, test: C.TestConfig) -> Material:
+    """The material of a test: the config's sand parameters and effective fabric at the test's omega."""
     num = cfg.numerics
     numerics = Numerics(rule=num.rule, contact_tol=num.contact_tol, contact_substeps=num.contact_substeps,
                         equilibrium_tol=num.equilibrium_tol, nv_update=num.nv_update)
-    return Material.from_params(omega=test.omega_deg, numerics=numerics,
-                                **sand_kwargs(cfg.sand, cfg.effective_fabric))
+    return Material.from_sand(cfg.sand.parameters, cfg.effective_fabric, test.omega_deg, numerics)
 
 
 def quantities(sigma, eps, e, ctx: P.Context) -> dict:

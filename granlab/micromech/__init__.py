@@ -5,7 +5,7 @@ from ._cache import use_source_keyed_cache
 use_source_keyed_cache()  # before the compiled modules are imported
 
 from .homogenize import IncrementFailure  # noqa: E402
-from .material import Material, MaterialError, MaterialParams, Numerics  # noqa: E402
+from .material import Material, MaterialError, Numerics  # noqa: E402
 from .state import State  # noqa: E402
 
-__all__ = ["Material", "MaterialError", "MaterialParams", "Numerics", "State", "IncrementFailure"]
+__all__ = ["Material", "MaterialError", "Numerics", "State", "IncrementFailure"]

@@ -73,6 +73,9 @@ _ELASTIC, _PLASTIC, _OPEN, _SINGULAR, _NOCONV = 0, 1, 2, -1, -2
 
 @dataclass(frozen=True)
 class ContactParams:
+    """The contact law's parameters in the kernel's units, derived from the sand's by
+    ``material.contact_params`` (no defaults here: those of the sand are the schema's)."""
+
     kn0: float  # N/mm, normal stiffness at f_ref
     ne: float  # exponent of the normal stiffness law
     krR: float  # k_r / k_n
@@ -84,13 +87,13 @@ class ContactParams:
     V: float  # flow-rule exponent
     X: float  # flow-rule constant
     l: float  # mm, branch length
-    hardening: int = 1  # the hardening scale, a code of HARDENING_SCALES (1: h_eff = h k_n / f_n)
-    cap: bool = False
-    n_cap: float = 20.0  # cap shape exponent n
-    rho_c: float = 0.01  # cap hardening: df_n0 = f_n0 <ddelta_n^p> / (rho_c l)
-    tol: float = 1e-11  # tolerance of the local (per-contact) Newton (scaled residual)
-    substeps: int = 1  # equal sub-increments of one displacement increment
-    max_iter: int = 60
+    hardening: int  # the hardening scale, a code of HARDENING_SCALES (1: h_eff = h k_n / f_n)
+    cap: bool
+    n_cap: float  # cap shape exponent n
+    rho_c: float  # cap hardening: df_n0 = f_n0 <ddelta_n^p> / (rho_c l)
+    tol: float  # tolerance of the local (per-contact) Newton (scaled residual)
+    substeps: int  # equal sub-increments of one displacement increment
+    max_iter: int = 60  # the kernel's own: local Newton iterations
     analytic: bool = True  # closed-form Jacobians where they exist (False: complex step throughout)
 
     def packed(self) -> np.ndarray:

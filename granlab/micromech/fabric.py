@@ -42,11 +42,11 @@ def fabric_A(wp: np.ndarray, n: np.ndarray) -> np.ndarray:
     return np.einsum("a,ai,aj->ij", wp, n, n)
 
 
-def coordination_number(e: float, c0: float = 13.28, c1: float = 8.0) -> float:
-    """n_c(e) = c0 - c1 e (the CH papers' relation)."""
+def coordination_number(e: float, c0: float, c1: float) -> float:
+    """n_c(e) = c0 - c1 e (the CH papers' relation; c0, c1 of sand.parameters.coordination)."""
     return c0 - c1 * e
 
 
-def contacts_per_volume(e: float, d50: float, c0: float = 13.28, c1: float = 8.0) -> float:
+def contacts_per_volume(e: float, d50: float, c0: float, c1: float) -> float:
     """N/V = 3 n_c / (pi d50^3 (1 + e))  [1/mm^3]."""
     return 3.0 * coordination_number(e, c0, c1) / (np.pi * d50**3 * (1.0 + e))

@@ -1,13 +1,16 @@
-"""The CH material point: parameters + numerics -> update(state, d_eps).
+"""The CH material point: sand parameters + fabric + numerics -> update(state, d_eps).
 
 Public API::
 
-    mat = Material.from_params(kn0=417, ne=0.04, krR=0.26, phi_c=31.3, e_ref=1.2,
-                               lam=0.43, xi=0.15, nb=1.31, nd=2.58, A_d=0.66, h=5.34,
-                               d50=1.3)
+    mat = Material.from_sand(sand.parameters, sand.fabric, omega=0.0)   # the schema's classes
+    mat = Material.from_params(kn0_N_per_mm=417, ne=0.04, krR=0.26, phi_c_deg=31.3, e_ref=1.2,
+                               **{"lambda": 0.43}, xi=0.15, n_b=1.31, n_d=2.58, A_d=0.66, h=5.34,
+                               d50_mm=1.3)                               # the YAML names
     st = mat.initial_state(sigma0_kPa, e0)            # Voigt or 3x3, kPa
     sigma, st, D, info = mat.update(st, d_eps)        # sigma in kPa, D in kPa
 
+The parameters are ``granlab.parameters.SandParameters`` itself (names, defaults and ranges
+written there once); ``ContactParams`` is their packed form for the compiled contact kernel.
 Inside, stresses are MPa, forces N, lengths mm; the API speaks kPa.
 Nothing here mutates its inputs.
 """
@@ -17,10 +20,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydantic import ValidationError
 
+from ..parameters import Fabric, SandParameters
 from . import directions as dirs
 from . import fabric as fab
 from .contact import HARDENING_SCALES, ContactParams
+from .critical_state import bounding_ratios, critical_void_ratio
 from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_coupling, macro_tangent,
                          solve_increment)
 from .increment import BORDERED_TANGENT, FALLBACK, c_of, solve_fast
@@ -28,6 +34,7 @@ from .state import State
 from .voigt import to_tensor, to_voigt
 
 KPA = 1e-3  # MPa per kPa
+FLOOR_RATIO = 1e-4  # f_floor / f_ref: below f_floor the normal law is linear (contact.py)
 _EYE6, _ZERO6 = np.eye(6), np.zeros(6)
 
 
@@ -36,40 +43,9 @@ class MaterialError(ValueError):
 
 
 @dataclass(frozen=True)
-class MaterialParams:
-    """Model parameters in user units (see model.md section 5)."""
-
-    kn0: float  # N/mm
-    ne: float
-    krR: float
-    phi_c: float  # degrees
-    e_ref: float
-    lam: float
-    xi: float
-    nb: float
-    nd: float
-    A_d: float
-    h: float
-    d50: float  # mm
-    a20: float = 0.0
-    a22: float = 0.0
-    b22: float = 0.0
-    m: float = 0.01
-    V: float = 1000.0
-    X: float = 0.0
-    p_ref_kPa: float = 100.0
-    coordination: tuple[float, float] = (13.28, 8.0)  # n_c = c0 - c1 e
-    cap: bool = False
-    n_cap: float = 20.0
-    rho_c: float = 0.01
-    ocr: float = 2.0
-    floor_ratio: float = 1e-4  # f_floor / f_ref
-    hardening_scale: str = "kn_over_fn"  # a name of contact.HARDENING_SCALES
-    dilatancy_form: str = "e_over_ec"  # alpha_c^d = alpha_c^c (e/e_c)^n_d; "paper": (e_c/e)^n_d
-
-
-@dataclass(frozen=True)
 class Numerics:
+    """The solver settings of a material point (the driver fills them from the config's numerics)."""
+
     rule: str = "bazant_oh_37"
     contact_tol: float = 1e-11
     contact_substeps: int = 1
@@ -82,9 +58,28 @@ class Numerics:
     compiled: bool = True  # the compiled increment where it applies (False: always the general solver)
 
 
+def reference_force(sp: SandParameters) -> float:
+    """f_ref = p_ref d50^2 [N], the force of the contact stiffness law k_n = k_n0 (f_n/f_ref)^n_e."""
+    return sp.p_ref_kPa * KPA * sp.d50_mm**2
+
+
+def contact_params(sp: SandParameters, numerics: Numerics) -> ContactParams:
+    """The contact law's parameters in the kernel's units (N, mm), taken from the sand's."""
+    f_ref = reference_force(sp)
+    return ContactParams(
+        kn0=sp.kn0_N_per_mm, ne=sp.ne, krR=sp.krR, f_ref=f_ref, f_floor=FLOOR_RATIO * f_ref, m=sp.m,
+        A_d=sp.A_d, h=sp.h, V=sp.V, X=sp.X, l=sp.d50_mm, hardening=HARDENING_SCALES[sp.hardening_scale],
+        cap=sp.cap.enabled, n_cap=sp.cap.n, rho_c=sp.cap.rho_c, tol=numerics.contact_tol,
+        substeps=numerics.contact_substeps)
+
+
 @dataclass(frozen=True)
 class Material:
-    params: MaterialParams
+    """A material point of the CH model: the sand's parameters, its fabric rotated by omega
+    [deg] and the numerics, with the contact directions and their coupling built once."""
+
+    params: SandParameters
+    fabric: Fabric
     numerics: Numerics
     omega: float
     rule: dirs.DirectionRule = field(repr=False)
@@ -95,30 +90,34 @@ class Material:
 
     # ----------------------------------------------------------------- build
     @classmethod
-    def from_params(cls, omega: float = 0.0, numerics: Numerics | None = None, **kw) -> "Material":
-        params = MaterialParams(**kw)
-        numerics = numerics or Numerics()
+    def from_sand(cls, parameters: SandParameters, fabric: Fabric = Fabric(), omega: float = 0.0,
+                  numerics: Numerics | None = None) -> "Material":
+        """The material of a sand's parameters and inherent fabric, loaded at omega [deg] to it."""
+        sp, numerics = parameters, numerics or Numerics()
         rule = dirs.get_rule(numerics.rule)
-        F = fab.rotated_F(params.a20, params.a22, params.b22, omega)
+        F = fab.rotated_F(fabric.a20, fabric.a22, fabric.b22, omega)
         wp = fab.densities(rule.w, rule.n, F)
         if np.any(wp <= 0):
             raise MaterialError(
-                f"fabric (a20={params.a20}, a22={params.a22}, b22={params.b22}) gives a non-positive "
+                f"fabric (a20={fabric.a20}, a22={fabric.a22}, b22={fabric.b22}) gives a non-positive "
                 f"contact density on rule {rule.name} (min 1 + F:nn = {np.min(wp / rule.w):.3f}); "
                 "allowed: 1 + F:nn > 0 for every direction")
-        if params.hardening_scale not in HARDENING_SCALES:
-            raise MaterialError(f"hardening_scale {params.hardening_scale!r} is not known; allowed: "
-                                f"{', '.join(HARDENING_SCALES)}")
         A = fab.fabric_A(wp, rule.n)
         Q = dirs.local_frames(rule.n)
-        cp = build_coupling(rule.n, Q, wp, np.linalg.inv(A), params.d50)
-        f_ref = params.p_ref_kPa * KPA * params.d50**2
-        cparams = ContactParams(
-            kn0=params.kn0, ne=params.ne, krR=params.krR, f_ref=f_ref,
-            f_floor=params.floor_ratio * f_ref, m=params.m, A_d=params.A_d, h=params.h,
-            V=params.V, X=params.X, l=params.d50, hardening=HARDENING_SCALES[params.hardening_scale], cap=params.cap, n_cap=params.n_cap,
-            rho_c=params.rho_c, tol=numerics.contact_tol, substeps=numerics.contact_substeps)
-        return cls(params, numerics, float(omega), rule, wp, A, cp, cparams)
+        cp = build_coupling(rule.n, Q, wp, np.linalg.inv(A), sp.d50_mm)
+        return cls(sp, fabric, numerics, float(omega), rule, wp, A, cp, contact_params(sp, numerics))
+
+    @classmethod
+    def from_params(cls, omega: float = 0.0, numerics: Numerics | None = None, **kw) -> "Material":
+        """The material of sand parameters and fabric given by their YAML names (``lambda``,
+        ``d50_mm``, ``cap={"enabled": True}``, ``a20``, ...), checked by the schema."""
+        fabric = {k: kw.pop(k) for k in Fabric.model_fields if k in kw}
+        try:
+            sp, fb = SandParameters.model_validate(kw), Fabric.model_validate(fabric)
+        except ValidationError as err:
+            raise MaterialError("; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}"
+                                          for e in err.errors())) from None
+        return cls.from_sand(sp, fb, omega, numerics)
 
     @property
     def packed(self) -> np.ndarray:
@@ -131,29 +130,30 @@ class Material:
 
     # ------------------------------------------------------------- geometry
     def contacts_per_volume(self, e: float) -> float:
-        c0, c1 = self.params.coordination
-        return fab.contacts_per_volume(e, self.params.d50, c0, c1)
+        """N/V at void ratio e [1/mm^3]."""
+        co = self.params.coordination
+        return fab.contacts_per_volume(e, self.params.d50_mm, co.c0, co.c1)
 
     def critical_void_ratio(self, p_kPa: float) -> float:
+        """e_c at mean stress p [kPa] (paper Eq. 7)."""
         p = self.params
-        return p.e_ref * np.exp(-p.lam * (max(p_kPa, 0.0) / p.p_ref_kPa) ** p.xi)
+        return critical_void_ratio(p_kPa, p.e_ref, p.lambda_, p.xi, p.p_ref_kPa)
 
     def bounds(self, e: float, p_kPa: float) -> tuple[float, float]:
         """(alpha_c^b, alpha_c^d) of paper Eq. 6 at void ratio e and mean stress p."""
         p = self.params
-        acc = np.tan(np.radians(p.phi_c)) - p.m
-        ec = self.critical_void_ratio(p_kPa)
-        ad = acc * ((e / ec) ** p.nd if p.dilatancy_form == "e_over_ec" else (ec / e) ** p.nd)
-        return acc * (ec / e) ** p.nb, ad
+        return bounding_ratios(e, self.critical_void_ratio(p_kPa), p.phi_c_deg, p.m, p.n_b, p.n_d,
+                               p.dilatancy_form)
 
     def _check_e(self, e: float) -> None:
-        c0, c1 = self.params.coordination
+        co = self.params.coordination
         if not e > 0:
             raise MaterialError(f"void ratio e = {e:.4g} must be > 0")
-        if c0 - c1 * e <= 0:
+        n_c = fab.coordination_number(e, co.c0, co.c1)
+        if n_c <= 0:
             raise MaterialError(
-                f"void ratio e = {e:.4g} gives a coordination number n_c = {c0 - c1 * e:.3g} <= 0; "
-                f"allowed: e < {c0 / c1:.3f}")
+                f"void ratio e = {e:.4g} gives a coordination number n_c = {n_c:.3g} <= 0; "
+                f"allowed: e < {co.c0 / co.c1:.3f}")
 
     # ---------------------------------------------------------------- state
     def initial_state(self, sigma0_kPa, e0: float) -> State:
@@ -162,14 +162,14 @@ class Material:
         s = np.asarray(sigma0_kPa, dtype=float)
         sig = (to_voigt(s) if s.shape == (3, 3) else s.copy()) * KPA
         self._check_e(e0)
-        c = 1.0 / (self.contacts_per_volume(e0) * self.params.d50)
+        c = 1.0 / (self.contacts_per_volume(e0) * self.params.d50_mm)
         f = np.einsum("aij,j->ai", c * self.coupling.L, sig)
         fn, fr = f[:, 0], f[:, 1:3]
         if np.any(fn <= self.contact.f_floor):
             raise MaterialError("initial stress puts a contact in tension (f_n <= 0): "
                                 "the stress must be compressive in every contact direction")
         al = fr / fn[:, None]
-        fn0 = self.params.ocr * fn if self.params.cap else np.full_like(fn, np.inf)
+        fn0 = self.params.cap.ocr * fn if self.params.cap.enabled else np.full_like(fn, np.inf)
         N = fn.size
         return State(sig, e0, fn, fr, al, fn0, np.zeros((N, 3)), np.zeros(6), np.zeros((3 * N, 6)))
 
@@ -189,10 +189,9 @@ class Material:
     def _coupling_model(self, e: float) -> np.ndarray:
         """The packed N/V model of an increment from void ratio e for ``increment.c_of``:
         (implicit, e, d50, c0, c1, c at e)."""
-        c0, c1 = self.params.coordination
-        c_start = 1.0 / (self.contacts_per_volume(e) * self.params.d50)
-        return np.array([1.0 if self.numerics.nv_update == "implicit" else 0.0, e, self.params.d50,
-                         c0, c1, c_start])
+        co, d50 = self.params.coordination, self.params.d50_mm
+        c_start = 1.0 / (self.contacts_per_volume(e) * d50)
+        return np.array([1.0 if self.numerics.nv_update == "implicit" else 0.0, e, d50, co.c0, co.c1, c_start])
 
     def _solve_fast(self, state: State, cm, deps, dd0, ab, ad, control: Control | None):
         """The compiled increment (``increment.solve_fast``), or None where it hands over
@@ -240,7 +239,7 @@ class Material:
         nl = float(np.dot(state.deps_last, state.deps_last))
         dd_scaled = state.dd_last * (float(np.dot(deps, state.deps_last)) / nl if nl > 0 else 0.0)
         dd_voigt = np.einsum("aij,aj->ai", self.coupling.Q,
-                             self.params.d50 * np.einsum("ij,aj->ai", to_tensor(deps), self.rule.n))
+                             self.params.d50_mm * np.einsum("ij,aj->ai", to_tensor(deps), self.rule.n))
         dd0 = [dd_lin, dd_scaled, dd_voigt]
         fn0 = state.fn0
         out = self._solve_fast(state, cm, deps, dd0, ab, ad, control) if self.numerics.compiled else None
@@ -256,8 +255,8 @@ class Material:
         except MaterialError as exc:
             raise IncrementFailure(str(exc), info) from None
         sig = state.sigma + dsig
-        new = State(sig, e_new, fn, fr, al, f0 if self.params.cap else fn0, dd, deps, S)
+        new = State(sig, e_new, fn, fr, al, f0 if self.params.cap.enabled else fn0, dd, deps, S)
         return deps, sig / KPA, new, D / KPA, info
 
 
-__all__ = ["Material", "MaterialParams", "Numerics", "MaterialError", "IncrementFailure", "SolveInfo", "Control"]
+__all__ = ["Material", "Numerics", "MaterialError", "IncrementFailure", "SolveInfo", "Control"]

@@ -1,0 +1,109 @@
+"""The sand's schema: its parameters, inherent fabric and the number types of every config.
+
+The one place a sand parameter is written: its YAML name, default, unit and allowed range.
+The material (``granlab.micromech.Material.from_sand``) is built from these classes, and the
+free parameters of ``calibrate`` are their plain-number fields.  Pydantic v2, strict, frozen.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+import annotated_types as at
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+STRESS_MAX_KPA = 1e5  # any stress of a config [kPa] (100 MPa: far beyond grain crushing)
+
+
+def _no_bool(v):
+    """YAML reads yes/no/on/off/true/false as booleans, which pydantic would take as the numbers 1/0."""
+    if isinstance(v, bool):
+        raise ValueError(f"got {v!r}, a YAML boolean (yes/no/on/off/true/false), where a number is expected")
+    return v
+
+
+Num = Annotated[float, BeforeValidator(_no_bool)]  # a float field: finite (model config), never a boolean
+Int = Annotated[int, BeforeValidator(_no_bool)]
+
+
+class _Strict(BaseModel):
+    # finite numbers only: NaN and inf are refused everywhere (also inside lists and mappings)
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False)
+
+
+# --------------------------------------------------------------------- sand
+class Coordination(_Strict):
+    c0: Num = Field(13.28, gt=0, le=100, description="n_c = c0 - c1 e: constant c0 [-], range (0, 100] (CH papers)")
+    c1: Num = Field(8.0, ge=0, le=100, description="n_c = c0 - c1 e: slope c1 [-], range [0, 100] (CH papers)")
+
+
+class Cap(_Strict):
+    enabled: bool = Field(False, description="close the yield surface with the cap of paper Eq. 3")
+    n: Num = Field(20.0, gt=0, le=1000, description="cap shape exponent n [-], range (0, 1000] (SANISAND default)")
+    rho_c: Num = Field(0.01, gt=0, le=100, description="cap hardening df_n0 = f_n0 <d delta_n^p>/(rho_c l) [-], range (0, 100] (granlab choice)")
+    ocr: Num = Field(2.0, gt=1, le=1000, description="initial cap size f_n0 / f_n [-], range (1, 1000] (granlab choice)")
+
+
+class Fabric(_Strict):
+    a20: Num = Field(0.0, ge=-1.5, le=1.5, description="fabric parameter a20 of paper Eq. 1 [-]")
+    a22: Num = Field(0.0, ge=-1.0, le=1.0, description="fabric parameter a22 of paper Eq. 1 [-]")
+    b22: Num = Field(0.0, ge=-1.0, le=1.0, description="fabric parameter b22 of paper Eq. 1 [-]")
+
+
+class SandParameters(_Strict):
+    """The contact-law and critical-state parameters (model.md section 5)."""
+
+    kn0_N_per_mm: Num = Field(gt=0, le=1e7, description="k_n0: normal contact stiffness at f_ref [N/mm], range (0, 1e7]; paper Table 2")
+    ne: Num = Field(ge=0, lt=1, description="n_e: exponent of the normal stiffness law [-], range [0, 1); paper Table 2")
+    krR: Num = Field(gt=0, le=100, description="k_rR = k_r / k_n [-], range (0, 100]; paper Table 2")
+    phi_c_deg: Num = Field(gt=0, lt=90, description="phi_c: critical friction angle [deg], range (0, 90); paper Table 2")
+    e_ref: Num = Field(gt=0, le=5, description="e_ref: critical void ratio at p = 0 [-], range (0, 5]; paper Eq. 7")
+    lambda_: Num = Field(alias="lambda", gt=0, le=10, description="lambda: critical state line constant [-], range (0, 10]; paper Eq. 7")
+    xi: Num = Field(gt=0, le=2, description="xi: critical state line exponent [-], range (0, 2]; paper Eq. 7")
+    n_b: Num = Field(ge=0, le=20, description="n_b: bounding exponent [-], range [0, 20]; paper Eq. 6")
+    n_d: Num = Field(ge=0, le=20, description="n_d: dilatancy exponent [-], range [0, 20]; paper Eq. 6")
+    A_d: Num = Field(ge=0, le=100, description="A_d: dilatancy constant [-], range [0, 100]; paper Eq. 4")
+    h: Num = Field(gt=0, le=1e4, description="h: hardening constant of Eq. 5, range (0, 1e4]; [1/mm] with hardening_scale none, [-] with the others (h_eff = h times the scale; docs/hardening_scale.md)")
+    d50_mm: Num = Field(gt=0, le=100, description="d50: mean grain size = branch length l [mm], range (0, 100]; paper Table 1")
+    m: Num = Field(0.01, gt=0, lt=1, description="m: yield surface opening [-], range (0, 1); SANISAND value")
+    V: Num = Field(1000.0, ge=0, le=1e6, description="V: flow-rule exponent [-], range [0, 1e6]; SANISAND value")
+    X: Num = Field(0.0, ge=0, le=100, description="X: flow-rule constant [-], range [0, 100]; SANISAND value 0")
+    p_ref_kPa: Num = Field(100.0, gt=0, le=STRESS_MAX_KPA, description="p_ref: reference stress of Eq. 7 and f_ref = p_ref d50^2 [kPa], range (0, 1e5] (granlab choice)")
+    coordination: Coordination = Coordination()
+    cap: Cap = Cap()
+    hardening_scale: Literal["kn_over_fn", "none", "kr_over_fn", "m_kr_over_fn", "per_d50", "chang_hicher",
+                             "sanisand_b0"] = Field(
+        "kn_over_fn", description="h_eff [1/mm] of Eq. 5: kn_over_fn h k_n/f_n, none h, kr_over_fn h k_r/f_n, m_kr_over_fn "
+        "h m k_r/f_n, per_d50 h/d50, chang_hicher h (k_r/f_n)|1 - alpha.s/alpha_b|/alpha_b, sanisand_b0 h (f_ref/f_n)^(1/2)/d50 "
+        "(granlab choice; docs/model.md section 4.3)")
+    dilatancy_form: Literal["e_over_ec", "paper"] = Field(
+        "e_over_ec", description="alpha_c^d = alpha_c^c (e/e_c)^n_d (granlab choice) or (e_c/e)^n_d as printed ('paper')")
+
+
+class Sand(_Strict):
+    name: str = Field(description="name of the sand")
+    source: str = Field("", description="where the parameter values come from")
+    parameters: SandParameters
+    fabric: Fabric = Fabric()
+
+
+def field_range(f) -> tuple[float, bool, float, bool]:
+    """(lower, lower inclusive, upper, upper inclusive) of a pydantic field from its gt/ge/lt/le
+    constraints; -inf and inf (exclusive) where it has none."""
+    lo, loi, hi, hii = -math.inf, False, math.inf, False
+    for m in f.metadata:
+        if isinstance(m, at.Gt):
+            lo, loi = m.gt, False
+        elif isinstance(m, at.Ge):
+            lo, loi = m.ge, True
+        elif isinstance(m, at.Lt):
+            hi, hii = m.lt, False
+        elif isinstance(m, at.Le):
+            hi, hii = m.le, True
+    return lo, loi, hi, hii
+
+
+def default(name: str):
+    """The schema's default of a sand parameter, by its YAML name (e.g. ``default("p_ref_kPa")``)."""
+    return next(f.default for n, f in SandParameters.model_fields.items() if name in (n, f.alias))
