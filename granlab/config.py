@@ -226,8 +226,9 @@ class Initial(_Strict):
     sigma_kPa: tuple[_Stress, _Stress, _Stress] | None = Field(
         None, description="principal effective stresses (axial, lateral 2, lateral 3) [kPa], each in (0, 1e5]")
     e0: Num = Field(gt=0, description="void ratio at the start of the test (after consolidation) [-], range "
-                      "(0, c0/c1): the coordination number n_c = c0 - c1 e must be > 0, so e0 < 13.28/8 = 1.66 with "
-                      "the default sand.parameters.coordination")
+                      "(0, c0/c1): the coordination number n_c = c0 - c1 e must be > 0, so e0 < "
+                      f"{Coordination().c0:g}/{Coordination().c1:g} = {Coordination().c0 / Coordination().c1:.2f} "
+                      "with the default sand.parameters.coordination")
 
     @model_validator(mode="after")
     def _one(self):
