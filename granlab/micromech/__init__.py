@@ -7,7 +7,7 @@ use_source_keyed_cache()  # before the compiled modules are imported
 preload()  # BLAS/LAPACK for numba without the whole of scipy.linalg
 
 from .homogenize import IncrementFailure  # noqa: E402
-from .material import Material, MaterialError, MaterialParams, Numerics  # noqa: E402
+from .material import Material, MaterialError, Numerics  # noqa: E402
 from .state import State  # noqa: E402
 
-__all__ = ["Material", "MaterialError", "MaterialParams", "Numerics", "State", "IncrementFailure"]
+__all__ = ["Material", "MaterialError", "Numerics", "State", "IncrementFailure"]
