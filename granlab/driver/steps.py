@@ -181,9 +181,11 @@ class Isotropic(StepKind):
     drive = STRESS
 
     def nominal_increment(self) -> float:
+        """d_p_kPa [kPa] of mean stress."""
         return self.num.d_p_kPa
 
     def clip(self, h, ctx, q_old):
+        """The last increment ends on the target p."""
         rem = abs(self.step.p_kPa - q_old["p_kPa"])
         return (rem, True) if rem <= h * (1 + SIZE_TOL) else (h, False)
 
@@ -207,12 +209,15 @@ class General(StepKind):
     drive = RAMP
 
     def nominal_increment(self) -> float:
+        """The fraction 1/increments of the ramp."""
         return 1.0 / self.step.increments
 
     def adaptive(self) -> bool:
+        """Never: the ramp is taken in its equal increments."""
         return False
 
     def clip(self, h, ctx, q_old):
+        """The last increment ends the ramp."""
         rem = 1.0 - ctx.ramp_done
         return (rem, True) if rem <= h * (1 + SIZE_TOL) else (h, False)
 
@@ -232,6 +237,7 @@ class General(StepKind):
                 b[i] = h * (t[f"sig_{comp}_kPa"] - ctx.step_sigma0[i])
 
     def committed(self, ctx, h):
+        """The ramp has advanced by h."""
         ctx.ramp_done += h
 
 
@@ -289,6 +295,7 @@ class CyclicTriaxial(StepKind):
     cyclic = True
 
     def clip(self, h, ctx, q_old):
+        """Never cut: the step ends on its events."""
         return h, False  # ends on its events (reversals counted, targets crossed)
 
     def _matrices(self, M, N):
@@ -300,11 +307,13 @@ class CyclicTriaxial(StepKind):
         _axial_lateral_rhs(self, ctx, b, drift, "sigma_r")
 
     def start(self, ctx):
+        """Loading first, no reversal yet."""
         super().start(ctx)
         ctx.cyc_sign, ctx.reversals = 1.0, 0
         ctx.cycle_eps_hist = [float(ctx.eps[0])]
 
     def reversal(self, q_new, ctx):
+        """A reversal where q (stress control) or eps_a (strain control) passed +-amplitude."""
         st = self.step
         key, amp = ("q_kPa", st.amplitude_q_kPa) if st.control == "stress" else ("eps_a", st.amplitude_eps_a)
         tv = ctx.cyc_sign * amp
