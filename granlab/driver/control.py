@@ -77,10 +77,10 @@ def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess:
                 tol: float = 1e-8, max_iter: int = 12):
     """Find d_eps with M d_sigma + N d_eps = b.  Returns
     (d_eps, sigma_kPa, new_state, D, ControlInfo).  Raises ControlFailure."""
-    p = max(abs(float(np.mean(sigma_kPa[:3]))), 1.0)
+    p = max(abs((float(sigma_kPa[0]) + float(sigma_kPa[1]) + float(sigma_kPa[2])) / 3.0), 1.0)
     srow = r.stress_rows
     # restriction residuals are scaled to relative stress (by p) and to strain
-    scale = np.where(srow, p, 1e-3)
+    scale = np.array([p if srow[i] else 1e-3 for i in range(6)])
     deps = _solve6(r.M @ D_guess + r.N, r.b, srow)
     # the restriction joins the material's own Newton: one solve per increment
     try:

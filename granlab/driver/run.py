@@ -401,7 +401,7 @@ class _StepRun:
             if abs(v_b - tv) <= LANDING_TOL * max(abs(tv), 1.0) or v_b == v_a:
                 break
             h_c = h_a + (tv - v_a) * (h_b - h_a) / (v_b - v_a)
-            h_c = float(np.clip(h_c, LANDING_MIN_FRACTION * h_max, h_max))
+            h_c = min(max(float(h_c), LANDING_MIN_FRACTION * h_max), h_max)
             try:
                 r = self.kind.restriction(t.ctx, h_c)
                 sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, r, t.D, tol=t.num.control_tol))
@@ -436,7 +436,7 @@ class _StepRun:
             # the error of backward Euler grows with the square of the increment
             err, tol = self.err, self.t.num.error_tol
             grow = MAX_GROWTH if err <= 0.0 else min(MAX_GROWTH, SAFETY * (tol / err) ** 0.5)
-            self.h = float(np.clip(h_try * grow, self.h_min, self.h_nom))
+            self.h = min(max(h_try * grow, self.h_min), self.h_nom)
         else:
             self.h = min(self.h_nom, self.h * FIXED_GROWTH) if cut == 0 else h_try
 

@@ -141,11 +141,12 @@ def get_rule(name: str) -> DirectionRule:
 
 def local_frames(n: np.ndarray) -> np.ndarray:
     """Orthonormal frames (N, 3, 3): rows are n, s, t for each direction."""
-    Q = np.empty((n.shape[0], 3, 3))
-    for i, v in enumerate(n):
-        a = np.array([1.0, 0.0, 0.0]) if abs(v[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        s = np.cross(v, a)
-        s /= np.linalg.norm(s)
-        t = np.cross(v, s)
-        Q[i] = (v, s, t)
-    return Q
+    n = np.asarray(n, dtype=float)
+    a = np.zeros_like(n)
+    away = np.abs(n[:, 0]) < 0.9  # the helper axis: e_1, or e_2 for directions near e_1
+    a[away, 0] = 1.0
+    a[~away, 1] = 1.0
+    s = np.cross(n, a)
+    s /= np.linalg.norm(s, axis=1)[:, None]
+    t = np.cross(n, s)
+    return np.stack([n, s, t], axis=1)
