@@ -25,6 +25,7 @@ from .micromech import directions as dirs
 from .micromech import fabric as fab
 from .errors import GranlabError
 from .micromech.critical_state import bounding_ratios, critical_void_ratio
+from .micromech.material import Numerics
 from .parameters import (STRESS_MAX_KPA, Cap, Coordination, Fabric, Int, Num, Sand,  # noqa: F401 - the schema's names
                          SandParameters, _no_bool, _Strict, field_range)
 
@@ -37,12 +38,17 @@ class ConfigError(GranlabError, ValueError):
 # the bound of any stress [kPa], is in granlab.parameters with the sand
 STRAIN_MAX = 0.5  # any strain target [-] (the driver's strain limit, granlab.driver.run.STRAIN_LIMIT)
 INCREMENTS_MAX = 100_000  # max_increments and general-step increments (minutes of run time at 1-2 ms each)
-STEP_KINDS = ("isotropic", "triaxial", "true_triaxial", "oedometric", "cyclic_triaxial", "general")
 
 
 # -------------------------------------------------------------------- numerics
+_SOLVER = Numerics()  # the material point's solver defaults, written once in granlab.micromech.material
+
+
 class NumericsConfig(_Strict):
-    rule: str = Field("bazant_oh_37", description="contact-direction rule: bazant_oh_21|33|37 or lebedev_<order>")
+    """The config's ``numerics``: direction rule, increment control, tolerances and budgets.  The fields it
+    shares with the material's ``Numerics`` take their defaults from it."""
+
+    rule: str = Field(_SOLVER.rule, description="contact-direction rule: bazant_oh_21|33|37 or lebedev_<order>")
     step_control: Literal["fixed", "adaptive"] = Field(
         "adaptive", description="adaptive: the driver picks each increment from a local error estimate so that "
         "it stays below error_tol, up to d_eps (d_p_kPa); fixed: increments of d_eps (d_p_kPa)")
@@ -52,12 +58,12 @@ class NumericsConfig(_Strict):
                          "the largest) [-], range (0, 0.05]")
     d_p_kPa: Num = Field(10.0, gt=0, le=1e4, description="mean-stress increment of isotropic steps (adaptive: "
                            "the largest) [kPa], range (0, 1e4]")
-    equilibrium_tol: Num = Field(1e-9, gt=0, le=1e-3, description="material Newton: max |R| / mean f_n, range (0, 1e-3]")
+    equilibrium_tol: Num = Field(_SOLVER.equilibrium_tol, gt=0, le=1e-3, description="material Newton: max |R| / mean f_n, range (0, 1e-3]")
     control_tol: Num = Field(1e-6, gt=0, le=1e-3, description="mixed control: residual relative to p, range (0, 1e-3]")
-    contact_tol: Num = Field(1e-11, gt=0, le=1e-6, description="contact return: scaled residual, range (0, 1e-6]")
-    contact_substeps: Int = Field(1, ge=1, le=1000, description="equal sub-increments of each contact return, range [1, 1000]")
+    contact_tol: Num = Field(_SOLVER.contact_tol, gt=0, le=1e-6, description="contact return: scaled residual, range (0, 1e-6]")
+    contact_substeps: Int = Field(_SOLVER.contact_substeps, ge=1, le=1000, description="equal sub-increments of each contact return, range [1, 1000]")
     nv_update: Literal["implicit", "lagged"] = Field(
-        "implicit", description="contacts per volume N/V within an increment: at its end, solved with it "
+        _SOLVER.nv_update, description="contacts per volume N/V within an increment: at its end, solved with it "
         "(implicit), or at its start (lagged: the committed forces then meet the next increment out of balance "
         "by the change of N/V)")
     max_cutbacks: Int = Field(12, ge=0, le=40, description="halvings of an increment before giving up, range [0, 40]")
@@ -119,12 +125,16 @@ UNTIL_DESCRIPTION = ("the end condition: a mapping of one or more of eps_a, eps_
 
 
 class IsotropicStep(_Strict):
+    """Isotropic compression or unloading to a mean effective stress p [kPa]."""
+
     kind: Literal["isotropic"]
     p_kPa: Num = Field(gt=0, le=STRESS_MAX_KPA, description="target mean effective stress [kPa] (compression or "
                          "unloading), range (0, 1e5]")
 
 
 class TriaxialStep(_Strict):
+    """Triaxial compression or extension, drained (sigma_r or p constant) or undrained (eps_v = 0)."""
+
     kind: Literal["triaxial"]
     drainage: Literal["drained", "undrained"] = "drained"
     direction: Direction = "compression"
@@ -142,18 +152,24 @@ class TriaxialStep(_Strict):
 
 
 class TrueTriaxialStep(_Strict):
+    """Axial loading at constant p and constant intermediate principal stress ratio b [-]."""
+
     kind: Literal["true_triaxial"]
     b: Num = Field(ge=0, le=1, description="intermediate principal stress ratio b = (s2 - s3)/(s1 - s3), range [0, 1]")
     until: Until = Field(description=UNTIL_DESCRIPTION)
 
 
 class OedometricStep(_Strict):
+    """Axial loading or unloading with no lateral strain (K0 conditions)."""
+
     kind: Literal["oedometric"]
     direction: Literal["loading", "unloading"] = "loading"
     until: Until = Field(description=UNTIL_DESCRIPTION)
 
 
 class CyclicTriaxialStep(_Strict):
+    """Triaxial cycles between +-amplitude of q [kPa] (stress control) or of eps_a [-] (strain control)."""
+
     kind: Literal["cyclic_triaxial"]
     drainage: Literal["drained", "undrained"] = "undrained"
     control: Literal["stress", "strain"] = "stress"
@@ -209,19 +225,20 @@ class GeneralStep(_Strict):
         return v
 
 
-STEP_DESCRIPTION = ("a loading step: a mapping with kind (isotropic, triaxial, true_triaxial, oedometric, "
-                    "cyclic_triaxial, general) and that kind's fields")
-
 Step = Annotated[
     Union[IsotropicStep, TriaxialStep, TrueTriaxialStep, OedometricStep, CyclicTriaxialStep, GeneralStep],
     Field(discriminator="kind"),
 ]
+# the step kinds, in the union's order: each class's ``kind`` Literal (a new kind is one class in Step)
+STEP_KINDS = tuple(get_args(m.model_fields["kind"].annotation)[0] for m in get_args(get_args(Step)[0]))
 
 
 _Stress = Annotated[float, BeforeValidator(_no_bool), Field(gt=0, le=STRESS_MAX_KPA)]
 
 
 class Initial(_Strict):
+    """The state at the start of a test: an isotropic p [kPa] or three principal stresses [kPa], and e0 [-]."""
+
     p_kPa: Num | None = Field(None, gt=0, le=STRESS_MAX_KPA, description="isotropic consolidation stress [kPa], "
                                 "range (0, 1e5], above numerics.liquefaction_p_kPa")
     sigma_kPa: tuple[_Stress, _Stress, _Stress] | None = Field(
@@ -240,12 +257,15 @@ class Initial(_Strict):
         return self
 
     def stress(self) -> np.ndarray:
+        """The initial effective stress, Voigt (11, 22, 33, 23, 13, 12) [kPa]."""
         if self.p_kPa is not None:
             return np.array([self.p_kPa] * 3 + [0.0] * 3)
         return np.array(list(self.sigma_kPa) + [0.0] * 3)
 
 
 class ExperimentRef(_Strict):
+    """A measurement to compare a test with: its CSV path, column names, units and sign flips."""
+
     path: str = Field(description="experiment CSV, relative to the config file")
     columns: dict[str, str] | None = Field(
         None, description="granlab quantity -> column name in the file (omit for granlab-convention files)")
@@ -262,13 +282,15 @@ class AnisotropyDiagnostics(_Strict):
 
 
 class TestConfig(_Strict):
+    """One test: its name, loading angle omega [deg], initial state, steps, experiment and diagnostics."""
+
     name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.\-]+$",
                       description="test name (letters, digits, _ . -; at most 100 characters; it names the CSV file)")
     omega_deg: Num = Field(0.0, ge=-180, le=180, description="angle between axial load and deposition direction [deg]")
     initial: Initial = Field(description="the state at the start of the test: {p_kPa: P, e0: E} or "
                              "{sigma_kPa: [S1, S2, S3], e0: E}")
-    steps: list[Step] = Field(min_length=1, description="a list of loading steps, each a mapping with kind (isotropic, "
-                              "triaxial, true_triaxial, oedometric, cyclic_triaxial, general) and its fields")
+    steps: list[Step] = Field(min_length=1, description="a list of loading steps, each a mapping with kind "
+                              f"({', '.join(STEP_KINDS)}) and its fields")
     experiment: ExperimentRef | None = None
     diagnostics: list[AnisotropyDiagnostics] = Field(
         default_factory=list, max_length=1,
@@ -296,6 +318,9 @@ class TestConfig(_Strict):
 
 
 class Config(_Strict):
+    """A run config: title, sand, fabric override, numerics and tests; checked for what would fail or run
+    away before anything runs."""
+
     _base_dir: Path = PrivateAttr(default_factory=Path.cwd)
     title: str = ""
     sand: Sand = Field(description="a bundled sand name (configs/sands/: cambria, hostun, karlsruhe_fine_sand, ...), "
@@ -311,10 +336,12 @@ class Config(_Strict):
         return self._base_dir
 
     def experiment_path(self, test: "TestConfig") -> Path | None:
+        """The path of a test's experiment, resolved against base_dir; None without one."""
         return None if test.experiment is None else (self._base_dir / test.experiment.path)
 
     @property
     def effective_fabric(self) -> Fabric:
+        """The config's fabric override, else the sand's inherent fabric."""
         return self.fabric if self.fabric is not None else self.sand.fabric
 
     def updated_copy(self, source: str = "<config>", *, sand: dict | None = None, numerics: dict | None = None,
@@ -497,19 +524,18 @@ def _initial_problems(cfg: "Config", i: int, t, out: list) -> dict | None:
     fb = cfg.effective_fabric
     rule = dirs.get_rule(cfg.numerics.rule)
     co = cfg.sand.parameters.coordination
-    emax = co.c0 / co.c1 if co.c1 > 0 else math.inf
     num = cfg.numerics
-    F = fab.rotated_F(fb.a20, fb.a22, fb.b22, t.omega_deg)
-    dens = 1.0 + np.einsum("ai,ij,aj->a", rule.n, F, rule.n)
+    dens = fab.density_factors(rule.n, fab.rotated_F(fb.a20, fb.a22, fb.b22, t.omega_deg))
     if np.min(dens) <= 0:
         out.append((("fabric",), f"fabric (a20={fb.a20}, a22={fb.a22}, b22={fb.b22}) gives a "
                                  f"non-positive contact density 1 + F:nn = {np.min(dens):.3f} (test {t.name}, "
                                  f"rule {rule.name}); allowed: 1 + F:nn > 0 in every direction"))
     ini = t.initial
     iloc = ("tests", i, "initial")
-    if ini.e0 >= emax:
+    n_c = fab.coordination_number(ini.e0, co.c0, co.c1)
+    if n_c <= 0:  # then c1 > 0: e0 >= c0/c1
         out.append((iloc + ("e0",), f"e0 = {_show(ini.e0)} gives a coordination number n_c = c0 - c1 e0 = "
-                                    f"{co.c0 - co.c1 * ini.e0:.3g} <= 0; allowed: (0, {emax:.3f}) "
+                                    f"{n_c:.3g} <= 0; allowed: (0, {co.c0 / co.c1:.3f}) "
                                     f"(c0/c1 = {co.c0:g}/{co.c1:g})"))
         return None
     sig3 = ini.stress()[:3]
@@ -752,7 +778,7 @@ def _type_name(v) -> str:
             bool: "a boolean", type(None): "nothing (null)"}.get(type(v), type(v).__name__)
 
 
-def _pydantic_lines(err: ValidationError, source: str, model=None, data=None) -> list[str]:
+def _pydantic_lines(err: ValidationError, source: str, model=None) -> list[str]:
     lines = []
     kinds = ", ".join(STEP_KINDS)
     errors = err.errors()
@@ -813,6 +839,8 @@ def _pydantic_lines(err: ValidationError, source: str, model=None, data=None) ->
 
 
 def find_sand(name: str, base: Path) -> Path:
+    """The sand file a name means: a .yaml path (relative to base or as given), else <name>.yaml in
+    base/sands, base or configs/sands.  FileNotFoundError naming where it looked."""
     cands = []
     p = Path(name)
     if p.suffix in (".yaml", ".yml"):
@@ -875,6 +903,7 @@ def _read_yaml(path: Path) -> Any:
 
 
 def load_sand(path: Path) -> Sand:
+    """Read and validate a sand YAML file; ConfigError with one line per problem."""
     data = _read_yaml(path)
     try:
         return Sand.model_validate(data)
@@ -883,6 +912,8 @@ def load_sand(path: Path) -> Sand:
 
 
 def load_config(path: str | Path) -> Config:
+    """Read and validate a run config (its sand by name, path or inline); relative paths resolve against
+    its folder.  ConfigError with one line per problem."""
     path = Path(path)
     data = _read_yaml(path)
     sand = data.get("sand")
@@ -945,9 +976,11 @@ def config_from_dict(data: dict, source: str = "<config>", base_dir: Path | None
 
 
 def canonical(cfg: Config) -> dict:
+    """The config as a JSON-ready mapping with every default filled in (YAML names)."""
     return cfg.model_dump(mode="json", by_alias=True)
 
 
 def config_hash(cfg: Config) -> str:
+    """The first 16 hex digits of the SHA-256 of the canonical config (sorted keys): same config, same hash."""
     text = json.dumps(canonical(cfg), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]

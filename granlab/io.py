@@ -38,6 +38,8 @@ FLOAT_FORMAT = "%.10g"
 
 
 def summarize(res: Result) -> dict:
+    """A test's entry of summary.json: status, run time [s], increments, cutbacks, and the peak and final
+    state (stresses [kPa], strains [-]); NaN becomes None."""
     out = dict(name=res.name, status=res.status, reason=res.reason, run_time_s=round(res.run_time_s, 4),
                increments=res.meta.get("increments", 0), cutbacks=res.meta.get("cutbacks", 0))
     if len(res.rows) > 1:
@@ -56,6 +58,7 @@ def summarize(res: Result) -> dict:
 
 
 def write_csv(res: Result, path: Path) -> None:
+    """Write a test's rows to path under comment lines (version, status, convention); numbers as %.10g."""
     header = [f"# granlab {__version__} | test {res.name} | status: {res.status}"]
     if not res.completed:
         header.append(f"# INCOMPLETE: {res.reason}")
@@ -79,6 +82,8 @@ def write_csv(res: Result, path: Path) -> None:
 
 def write_summary(cfg: C.Config, results: list[Result], out: Path, extra: dict | None = None,
                   per_test: dict | None = None) -> dict:
+    """Write out/summary.json (version, config hash, units, each test's summary plus its per_test entry,
+    the canonical config, extra) and return it."""
     summary = dict(
         granlab_version=__version__,
         config_hash=C.config_hash(cfg),
@@ -197,6 +202,9 @@ def staged_output(out: Path, option: str = "--out"):
 
 
 class StagedRun:
+    """A run's staging folder and final output folder, and ``warnings``: the leftovers of earlier runs
+    that publishing kept."""
+
     def __init__(self, stage: Path, out: Path):
         self.stage, self.out, self.warnings = stage, out, []
 

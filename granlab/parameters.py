@@ -34,11 +34,15 @@ class _Strict(BaseModel):
 
 # --------------------------------------------------------------------- sand
 class Coordination(_Strict):
+    """The coordination number n_c = c0 - c1 e [-] of the void ratio e."""
+
     c0: Num = Field(13.28, gt=0, le=100, description="n_c = c0 - c1 e: constant c0 [-], range (0, 100] (CH papers)")
     c1: Num = Field(8.0, ge=0, le=100, description="n_c = c0 - c1 e: slope c1 [-], range [0, 100] (CH papers)")
 
 
 class Cap(_Strict):
+    """The cap closing the yield surface (paper Eq. 3): on or off, shape, hardening and initial size."""
+
     enabled: bool = Field(False, description="close the yield surface with the cap of paper Eq. 3")
     n: Num = Field(20.0, gt=0, le=1000, description="cap shape exponent n [-], range (0, 1000] (SANISAND default)")
     rho_c: Num = Field(0.01, gt=0, le=100, description="cap hardening df_n0 = f_n0 <d delta_n^p>/(rho_c l) [-], range (0, 100] (granlab choice)")
@@ -46,6 +50,8 @@ class Cap(_Strict):
 
 
 class Fabric(_Strict):
+    """The inherent fabric a20, a22, b22 [-] of paper Eq. 1 (all zero: isotropic)."""
+
     a20: Num = Field(0.0, ge=-1.5, le=1.5, description="fabric parameter a20 of paper Eq. 1 [-]")
     a22: Num = Field(0.0, ge=-1.0, le=1.0, description="fabric parameter a22 of paper Eq. 1 [-]")
     b22: Num = Field(0.0, ge=-1.0, le=1.0, description="fabric parameter b22 of paper Eq. 1 [-]")
@@ -82,6 +88,8 @@ class SandParameters(_Strict):
 
 
 class Sand(_Strict):
+    """A sand file: its name, the source of its values, its parameters and its inherent fabric."""
+
     name: str = Field(description="name of the sand")
     source: str = Field("", description="where the parameter values come from")
     parameters: SandParameters

@@ -22,6 +22,7 @@ class Programme:
 
     @property
     def completed(self) -> bool:
+        """Whether every test ran to its end."""
         return all(r.completed for r in self.results)
 
 

@@ -263,6 +263,9 @@ def test_failed_simulation_gets_finite_penalty(tmp_path, monkeypatch):
 @pytest.mark.parametrize("patch, pattern", [
     ({"parameters": {"phi_c_deg": {"lower": 25, "upper": 95}, "e_ref": {"lower": 0.8, "upper": 1.2}}},
      r"parameters\.phi_c_deg\.upper: 95 is outside the allowed range of phi_c_deg, \(0, 90\)"),
+    # lambda: the YAML name of the schema field lambda_, range (0, 10] (granlab.parameters)
+    ({"parameters": {"lambda": {"lower": 0.1, "upper": 11}, "e_ref": {"lower": 0.8, "upper": 1.2}}},
+     r"parameters\.lambda\.upper: 11 is outside the allowed range of lambda, \(0, 10\]"),
     ({"parameters": {"phi_c": {"lower": 25, "upper": 35}, "e_ref": {"lower": 0.8, "upper": 1.2}}},
      r"parameters\.phi_c: unknown sand parameter; allowed: kn0_N_per_mm, "),
     ({"parameters": {"phi_c_deg": {"lower": 35, "upper": 30}, "e_ref": {"lower": 0.8, "upper": 1.2}}},

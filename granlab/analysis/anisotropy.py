@@ -57,6 +57,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import GranlabError
+from ..micromech.fabric import density_factors
 
 P_ATM_KPA = 101.0  # seed 001: p_a = 101 kPa
 KC_ALPHA, KC_ZETA = 0.41, 0.894  # seed 001 Eq. 10: K_c = 0.41 p'^0.894, p' in kPa
@@ -136,7 +137,7 @@ def density_weights(n: np.ndarray, w: np.ndarray, F: np.ndarray, w_iso: np.ndarr
     isotropic weights themselves where a quadrature supplies them."""
     if w_iso is not None:
         return normalised_weights(w_iso)
-    g = 1.0 + np.einsum("ai,ij,aj->a", n, F, n)
+    g = density_factors(n, F)
     if np.min(g) <= 0:
         raise AnisotropyError(f"the second-order fit of the contact-normal density is not positive in every "
                               f"contact direction (min 1 + a_c:nn = {np.min(g):.3f}); the density cannot be "

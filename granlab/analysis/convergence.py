@@ -33,6 +33,9 @@ from ..driver import run_test
 
 @dataclass(frozen=True)
 class Sweep:
+    """The settings a study sweeps: fixed d_eps [-], adaptive error tolerances [-], direction rules and
+    equilibrium tolerances [-], and the reference (rule, d_eps [-]); repeats: timed runs per setting."""
+
     d_eps: tuple[float, ...] = (2e-3, 1e-3, 5e-4, 2.5e-4)  # fixed increments
     error_tols: tuple[float, ...] = (3e-2, 1e-2, 5e-3, 2e-3, 1e-3)  # adaptive increments
     adaptive_d_eps: float | None = None  # the largest adaptive increment (None: the config's d_eps)
@@ -61,6 +64,8 @@ def _run(cfg, test, repeats, **num):
 
 
 def errors(res, ref) -> dict:
+    """err_q_rms, err_q_max, err_e_rms, err_e_max [-] of a run against a reference interpolated in eps_a:
+    |q - q_ref| / max|q_ref| and |e - e_ref| / (max e_ref - min e_ref)."""
     x, xr = res.data["eps_a"].to_numpy(), ref.data["eps_a"].to_numpy()
     sgn = -1.0 if xr[-1] < 0 else 1.0
     order = np.argsort(sgn * xr, kind="stable")
@@ -76,6 +81,8 @@ def errors(res, ref) -> dict:
 
 
 def study(cfg: C.Config, sweep: Sweep, log=print) -> tuple[pd.DataFrame, dict]:
+    """Run the sweep on every test of cfg: (one row per test and setting with its errors, run time [s] and
+    increments; test name -> its reference (rule, d_eps, time_s [s], self check at twice d_eps))."""
     rows, refs = [], {}
     for test in cfg.tests:
         log(f"{test.name}: reference ({sweep.reference_rule}, d_eps {sweep.reference_d_eps:g})")

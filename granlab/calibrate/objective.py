@@ -40,6 +40,7 @@ def values_of(problem: Problem, u) -> dict[str, float]:
 
 
 def start_unit(problem: Problem) -> np.ndarray:
+    """The start values of the free parameters in normalised coordinates u in [0, 1]^n."""
     return np.array([p.to_unit(p.start) for p in problem.params])
 
 

@@ -17,12 +17,15 @@ from .schema import Problem
 
 
 def history_frame(problem: Problem, history: list[dict]) -> pd.DataFrame:
+    """Every evaluation as a table: generation, restart, index, the parameter values (units of their
+    names), the objective and its value per test [-], status, reason, eval_time_s [s]."""
     cols = ["generation", "restart", "index", *problem.names, "objective",
             *[f"objective_{t}" for t in problem.test_names], "status", "reason", "eval_time_s"]
     return pd.DataFrame(history, columns=cols)
 
 
 def write_history(problem: Problem, history: list[dict], out: Path) -> Path:
+    """Write out/history.csv (every evaluation, under a header line naming the units); return its path."""
     path = out / "history.csv"
     df = history_frame(problem, history)
     tmp = path.with_suffix(".csv.tmp")
@@ -36,6 +39,7 @@ def write_history(problem: Problem, history: list[dict], out: Path) -> Path:
 
 
 def write_generations(generations: list[dict], out: Path) -> Path:
+    """Write out/generations.csv, one row per CMA-ES generation as given; return its path."""
     path = out / "generations.csv"
     pd.DataFrame(generations).to_csv(path, index=False, float_format=FLOAT_FORMAT)
     return path
@@ -68,6 +72,7 @@ def best_sets(problem: Problem, history: list[dict]) -> pd.DataFrame:
 
 
 def best_row(problem: Problem, history: list[dict]) -> dict | None:
+    """The successful evaluation of lowest objective (the first of equals); None when none succeeded."""
     ok = [h for h in history if h["status"] == OK]
     return min(ok, key=lambda h: h["objective"]) if ok else None
 

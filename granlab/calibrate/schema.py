@@ -36,6 +36,8 @@ class _Strict(BaseModel):
 
 
 class ParameterSpec(_Strict):
+    """A free parameter's bounds, search scale and start value, in the unit of its name."""
+
     lower: float = Field(description="lower bound, in the unit of the parameter's name; within the sand field's range")
     upper: float = Field(description="upper bound, in the unit of the parameter's name; within the sand field's range")
     scale: Literal["linear", "log"] = Field(
@@ -44,6 +46,9 @@ class ParameterSpec(_Strict):
 
 
 class Optimizer(_Strict):
+    """The CMA-ES settings: population, initial step size (normalised units), budget, seed, restarts and
+    stopping tolerances."""
+
     population: int | None = Field(None, ge=2, le=10000,
                                    description="CMA-ES population size, range [2, 10000]; default 4 + 3 ln(n)")
     sigma0: float = Field(0.3, gt=0, le=1, description="initial step size in normalised [0, 1] units, range (0, 1]")
@@ -55,11 +60,16 @@ class Optimizer(_Strict):
 
 
 class BestSets(_Strict):
+    """How many distinct best sets best_sets.csv lists, and how far apart (normalised distance [-])."""
+
     k: int = Field(5, ge=1, le=1000, description="number of distinct best sets in best_sets.csv, range [1, 1000]")
     min_distance: float = Field(0.1, ge=0, le=1, description="minimum normalised distance between them, range [0, 1]")
 
 
 class CalibrationConfig(_Strict):
+    """A calibration config as written: sand, run config, tests, free parameters, curve weights, objective,
+    penalty, optimizer, numerics override and best sets."""
+
     title: str = ""
     sand: str | None = Field(None, description="sand to start from: a name in configs/sands/ or a YAML path "
                                                "(default: the run config's sand)")
@@ -81,6 +91,9 @@ class CalibrationConfig(_Strict):
 
 @dataclass(frozen=True)
 class Parameter:
+    """A checked free parameter: YAML name, bounds and start (unit of its name), and its linear or log
+    map to the normalised coordinate u in [0, 1]."""
+
     name: str          # YAML name in the sand's parameters block (units in the name)
     lower: float
     upper: float
@@ -88,11 +101,13 @@ class Parameter:
     start: float
 
     def to_unit(self, v: float) -> float:
+        """The normalised coordinate u of the value v (0 at lower, 1 at upper)."""
         if self.scale == "log":
             return (math.log(v) - math.log(self.lower)) / (math.log(self.upper) - math.log(self.lower))
         return (v - self.lower) / (self.upper - self.lower)
 
     def from_unit(self, u: float) -> float:
+        """The value at the normalised coordinate u, clipped to [0, 1] first."""
         u = min(max(float(u), 0.0), 1.0)
         if self.scale == "log":
             return math.exp(math.log(self.lower) + u * (math.log(self.upper) - math.log(self.lower)))
@@ -113,10 +128,12 @@ class Problem:
 
     @property
     def names(self) -> list[str]:
+        """The free parameters' YAML names, in the calibration's order."""
         return [p.name for p in self.params]
 
     @property
     def test_names(self) -> list[str]:
+        """The names of the fitted tests, in the run config's order."""
         return [t.name for t in self.base.tests]
 
 
@@ -174,7 +191,7 @@ def _free_parameter(name: str, ps: ParameterSpec, src: str, sand_values: dict, s
     if name not in FREE_PARAMETERS:
         errors.append(f"{src}: {loc}: unknown sand parameter; allowed: {', '.join(FREE_PARAMETERS)}")
         return None
-    b = _field_bounds("lambda_" if name == "lambda" else name)
+    b = _field_bounds(name)
     rtxt = _range_text(b)
     bad = False
     for which in ("lower", "upper"):
@@ -269,7 +286,7 @@ def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Pr
     try:
         spec = CalibrationConfig.model_validate(data)
     except ValidationError as err:
-        raise C.ConfigError("\n".join(C._pydantic_lines(err, src, CalibrationConfig, data))) from None
+        raise C.ConfigError("\n".join(C._pydantic_lines(err, src, CalibrationConfig))) from None
     base_dir = path.resolve().parent
     run_cfg, rc_path = _run_config(spec, src, base_dir)
     sand_data, sand_path = _starting_sand(spec, src, base_dir, run_cfg, rc_path)

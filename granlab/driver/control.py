@@ -43,6 +43,8 @@ class ControlFailure(SimulationFailure):
 
 @dataclass
 class ControlInfo:
+    """What an increment's solve took: material Newton iterations and the final equilibrium residual [-]."""
+
     inner: int  # material Newton iterations
     residual: float  # material equilibrium residual (max |R| / mean f_n)
 

@@ -17,6 +17,7 @@ COMPILED = ("contact.py", "homogenize.py", "increment.py")
 
 
 def source_key() -> str:
+    """The first 12 hex digits of the SHA-1 of the compiled modules' sources, in COMPILED's order."""
     here = Path(__file__).parent
     h = hashlib.sha1()
     for name in COMPILED:

@@ -35,9 +35,14 @@ def rotated_F(a20: float, a22: float, b22: float, omega_deg: float) -> np.ndarra
     return R @ fabric_tensor_F(a20, a22, b22) @ R.T
 
 
+def density_factors(n: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """1 + F:n_a n_a [-] per direction n_a: the contact density relative to the isotropic one (must be > 0)."""
+    return 1.0 + np.einsum("ai,ij,aj->a", n, F, n)
+
+
 def densities(w: np.ndarray, n: np.ndarray, F: np.ndarray) -> np.ndarray:
-    """Contact densities w'_a = w_a (1 + F:n_a n_a)."""
-    return w * (1.0 + np.einsum("ai,ij,aj->a", n, F, n))
+    """Contact densities w'_a = w_a (1 + F:n_a n_a) of the rule's weights w_a [-]."""
+    return w * density_factors(n, F)
 
 
 def fabric_A(wp: np.ndarray, n: np.ndarray) -> np.ndarray:
