@@ -179,13 +179,13 @@ class Material:
         """Integrate the strain increment d_eps (Voigt, tensor shear, compression
         positive).  Returns (sigma_kPa, new_state, D_kPa (6x6), info) or raises
         IncrementFailure."""
-        return self._advance(state, np.asarray(d_eps, dtype=float), None)[1:]
+        return self._advance(state, np.array(d_eps, dtype=float), None)[1:]  # a copy: the new state adopts it
 
     def update_mixed(self, state: State, control: Control, d_eps_guess):
         """Integrate one mixed-control increment, control.M d_sigma_kPa + control.N d_eps
         = control.b, solved together with the contact equilibrium (d_eps_guess starts it).
         Returns (d_eps, sigma_kPa, new_state, D_kPa, info) or raises IncrementFailure."""
-        return self._advance(state, np.asarray(d_eps_guess, dtype=float), control)
+        return self._advance(state, np.array(d_eps_guess, dtype=float), control)
 
     def _coupling_model(self, e: float) -> np.ndarray:
         """The packed N/V model of an increment from void ratio e for ``increment.c_of``:
@@ -256,7 +256,8 @@ class Material:
         except MaterialError as exc:
             raise IncrementFailure(str(exc), info) from None
         sig = state.sigma + dsig
-        new = State(sig, e_new, fn, fr, al, f0 if self.params.cap.enabled else fn0, dd, deps, S)
+        # the arrays are this increment's own results (or the committed state's fn0): adopted, not copied
+        new = State.adopt(sig, e_new, fn, fr, al, f0 if self.params.cap.enabled else fn0, dd, deps, S)
         return deps, sig / KPA, new, D / KPA, info
 
 

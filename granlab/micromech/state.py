@@ -41,3 +41,20 @@ class State:
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _freeze(v))
         object.__setattr__(self, "e", float(self.e))
+
+    @classmethod
+    def adopt(cls, sigma, e, fn, fr, al, fn0, dd_last, deps_last, S_last) -> "State":
+        """A State over float arrays that the caller hands over and no longer writes: they are made
+        read-only in place instead of copied (the material's own results, once per increment)."""
+        st = object.__new__(cls)
+        for name, v in zip(_FIELDS, (sigma, e, fn, fr, al, fn0, dd_last, deps_last, S_last)):
+            if isinstance(v, np.ndarray):
+                if v.dtype != np.float64:
+                    v = _freeze(v)
+                v.setflags(write=False)
+            object.__setattr__(st, name, v)
+        object.__setattr__(st, "e", float(e))
+        return st
+
+
+_FIELDS = tuple(f.name for f in fields(State))
