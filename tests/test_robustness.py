@@ -134,3 +134,9 @@ def test_undrained_critical_state_does_not_chase_round_off_drift():
     d = res.data
     assert np.max(np.abs(d["sigma_2_kPa"] - d["sigma_3_kPa"])) < 1e-6 * d["p_kPa"].max()
     assert np.max(np.abs(d["eps_v"])) < 1e-10
+
+
+def test_the_sweep_covers_every_hardening_scale():
+    from granlab.micromech.contact import HARDENING_SCALES
+
+    assert set(rs.H_BOUNDS) == set(HARDENING_SCALES)
