@@ -93,13 +93,7 @@ def test_small_sweep_never_crashes_or_gives_nan():
     Karlsruhe design (the calibration's bounds), every path: no NaN in any CSV column, no
     crash, and every run that does not complete ends with a located reason (step, kind,
     strain, state).  The failure rate itself is the sweep's report (docs/robustness.md)."""
-    import importlib.util
-    from pathlib import Path
-
-    spec = importlib.util.spec_from_file_location(
-        "robustness_sweep", Path(__file__).resolve().parent.parent / "benchmarks" / "robustness_sweep.py")
-    rs = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(rs)
+    rs = _sweep_module()
     jobs = [j for j in rs.design(64, "kn_over_fn", 2026) if j[0] == "karlsruhe"]
     assert len(jobs) == 32
     rows = [r for dname, i, par in jobs for r in rs.run_set(("kn_over_fn", dname, i, par, {}))]
@@ -136,7 +130,19 @@ def test_undrained_critical_state_does_not_chase_round_off_drift():
     assert np.max(np.abs(d["eps_v"])) < 1e-10
 
 
+def _sweep_module():
+    """benchmarks/robustness_sweep.py as a module."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(
+        "robustness_sweep", Path(__file__).resolve().parent.parent / "benchmarks" / "robustness_sweep.py")
+    rs = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rs)
+    return rs
+
+
 def test_the_sweep_covers_every_hardening_scale():
     from granlab.micromech.contact import HARDENING_SCALES
 
-    assert set(rs.H_BOUNDS) == set(HARDENING_SCALES)
+    assert set(_sweep_module().H_BOUNDS) == set(HARDENING_SCALES)
