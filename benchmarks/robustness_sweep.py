@@ -249,6 +249,35 @@ def report(rows: list[dict], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+RECHECK_NUMERICS = (("defaults", {}), ("error_tol 1e-3", {"error_tol": 1e-3}),
+                    ("fixed 1e-4", {"step_control": "fixed", "d_eps": 1e-4}))
+
+
+def recheck_limit_points(results: Path) -> str:
+    """Rerun every model-limit stop of a results.csv at the defaults, at error_tol = 1e-3 and at
+    fixed increments of 1e-4: a limit point that recurs at the same strain at every increment size
+    belongs to the parameter set, not to the step control.  Returns a Markdown table."""
+    from granlab.driver import run_test
+
+    with open(results, newline="") as fh:
+        stops = [r for r in csv.DictReader(fh) if r["status"] == "failed" and model_limit(r["reason"])]
+    lines = [f"Model-limit stops of `{results}` rerun at three numerics: the status and the axial strain "
+             "where each run ended.", "",
+             "| hardening scale | design | set | path | " + " | ".join(n for n, _ in RECHECK_NUMERICS) + " |",
+             "|---|---|---|---|" + "---|" * len(RECHECK_NUMERICS)]
+    for r in stops:
+        par = yaml.safe_load(r["params"])
+        initial, steps = _paths(critical_void_ratio(par))[r["path"]]
+        cells = []
+        for _, num in RECHECK_NUMERICS:
+            cfg = C.config_from_dict({"sand": {"name": "recheck", "parameters": par}, "numerics": num,
+                                      "tests": [{"name": r["path"], "initial": initial, "steps": steps}]})
+            res = run_test(cfg, cfg.tests[0])
+            cells.append(f"{res.status} at {100 * res.rows[-1]['eps_a']:.3f} %")
+        lines.append(f"| {r['scale']} | {r['design']} | {r['set']} | {r['path']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sets", type=int, default=1024, help="parameter sets per hardening scale")
@@ -257,7 +286,12 @@ def main(argv=None):
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--out", type=Path, default=ROOT / "outputs" / "robustness")
     ap.add_argument("--report", type=Path, default=None, help="also write the report here")
+    ap.add_argument("--recheck-limit-points", type=Path, default=None, metavar="RESULTS_CSV",
+                    help="rerun the model-limit stops of a results.csv at smaller increments and print the table")
     a = ap.parse_args(argv)
+    if a.recheck_limit_points is not None:
+        print(recheck_limit_points(a.recheck_limit_points))
+        return
     cmd = "python benchmarks/robustness_sweep.py " + " ".join(argv if argv is not None else sys.argv[1:])
     rows = sweep(a.sets, a.scales, a.seed, a.workers, a.out)
     text = report(rows, cmd.strip())
