@@ -112,3 +112,11 @@ def test_substeps_converge_to_the_same_state():
     err = [abs(v - vals[-1]) for v in vals[:-1]]
     assert err[0] > err[1] > err[2] > err[3]
     assert err[2] / err[3] == pytest.approx(2.0, rel=0.3)  # first order
+
+
+def test_packed_vector_has_the_kernel_length():
+    """The kernel reads the packed parameters as a tuple of fixed length N_PACKED, unchecked:
+    every slot of the layout is packed, no more."""
+    pp = _params().packed()
+    assert pp.shape == (C.N_PACKED,)
+    assert C.ANALYTIC == C.N_PACKED - 1

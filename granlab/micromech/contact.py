@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
+from numba.np.unsafe.ndarray import to_fixed_tuple
 
 COMPLEX_STEP = 1e-30
 
@@ -50,7 +51,8 @@ _jit_inline = nb.njit(cache=True, nogil=True, inline="always")  # small helpers 
 
 # layout of the packed parameter vector
 (KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HMODE, CAP, NCAP, RHOC, TOL, SUBSTEPS,
- MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC) = range(23)
+ MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC) = _LAYOUT = range(23)
+N_PACKED = len(_LAYOUT)  # the length of ContactParams.packed()
 HSCALED = HMODE  # the slot's former name (then a flag: 1 = k_n/f_n, 0 = per mm)
 # HMODE: the hardening scale h_eff of Eq. 5 as an integer code (docs/model.md section 4.3,
 # docs/hardening_scale.md); codes 0 and 1 keep the meaning of the former flag
@@ -754,7 +756,10 @@ def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, s
     solution of one backward-Euler step) is integrated again from its committed state
     in 4, 16, ... up to MAX_SPLIT times more substeps: the same scheme on a finer
     subdivision; n_split (N,) receives the substeps used.  Returns the index of a
-    contact that failed even so, or -1."""
+    contact that failed even so, or -1.
+    The kernel reads the packed parameters as a tuple (a value: no reference counting of
+    the array in every helper it is passed to)."""
+    pp = to_fixed_tuple(pp, N_PACKED)
     n_base = int(pp[SUBSTEPS])
     x = np.zeros(6)
     xo = np.zeros(6)
