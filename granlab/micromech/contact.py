@@ -454,43 +454,27 @@ def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
         vc[i] = v[i]
 
 
-@_jit
-def _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, inputs, B, Doi):
-    """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
-    v = (f_n, alpha) exactly as `_residual`, J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3)
-    and, where `inputs`, B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3) for
-    d = (d_n, d_r1, d_r2).  The chain through the normal law, the secant, z, rho = |z|, the
-    multiplier and q is written out here; the normal flow (r_ef = r_s fixed on the open
-    wedge) by hand; the hardening map, whatever its mode, by one complex step of
-    `_hardening` alone along each direction."""
-    fn, a1, a2 = v[0], v[1], v[2]
-    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, x, cx, d, fn, a1, a2)
-    scale_n = cx[1]
-    f0 = x[5]
-    rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
+# the quantities of one open-wedge evaluation that its derivatives reuse (`_wedge_eval`)
+(WK_FN, WK_A1, WK_A2, WK_KN, WK_DKN, WK_KR, WK_DKR, WK_W1, WK_W2, WK_Z1, WK_Z2, WK_RHO, WK_RHOS,
+ WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE) = _WK = range(21)
+N_WK = len(_WK)
+
+
+@_jit_inline
+def _wedge_directions(pp, wk, ab, inputs, M3, M6):
+    """Three directional derivatives of the open-wedge evaluation stored in wk: along
+    v = (f_n, alpha) (inputs False: M3 = J = dE/dv, M6 = Dov = d out[:6]/dv) or along
+    d = (d_n, d_r1, d_r2) (inputs True: M3 = B = -dE/dd, M6 = Doi = d out[:6]/dd)."""
+    fn, a1, a2, kn, dkn = wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN]
+    kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
+    rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
+    Rn, h1, h2, scale_n = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE]
     r_ef = rs
-    Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
-    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
-    _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E)
-    out[0] = fn
-    out[1] = fn * (a1 + q1)
-    out[2] = fn * (a2 + q2)
-    out[3] = a1
-    out[4] = a2
-    out[5] = f0
-    out[6] = lam
-    # d phi/d fn = 1/k_n; d k_n/d fn = n_e k_n/f_n (0 below the floor);
-    # d k_sec/d fn = (1 - k_sec/k_n)/d(phi) (0 on the degenerate secant)
-    dkn = pp[NE] * kn / fn if _on_power_law(pp, fn) else 0.0
-    dks = 0.0 if _secant_degenerate(pp, dphi) else (1.0 - ksec / kn) / dphi
-    dkr = pp[KRR] * dks
-    fn_a, expo = x[0], cx[2]
-    w1 = d[1] - expo * x[1] / fn_a
-    w2 = d[2] - expo * x[2] / fn_a
     live = rho > 0.0
     h = COMPLEX_STEP
-    for k in range(6 if inputs else 3):
+    for j in range(3):
         # direction k: v_k (k < 3), d_(k-3) (k >= 3)
+        k = j + 3 if inputs else j
         dfn = 1.0 if k == 0 else 0.0
         da1 = 1.0 if k == 1 else 0.0
         da2 = 1.0 if k == 2 else 0.0
@@ -515,27 +499,73 @@ def _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, inputs, B, Doi):
         dE2 = da2 - dlam * h2 - lam * dh2
         dfr1 = dfn * (a1 + q1) + fn * (da1 + dq1)
         dfr2 = dfn * (a2 + q2) + fn * (da2 + dq2)
-        if k < 3:
-            J[0, k] = dE0
-            J[1, k] = dE1
-            J[2, k] = dE2
-            Dov[0, k] = dfn
-            Dov[1, k] = dfr1
-            Dov[2, k] = dfr2
-            Dov[3, k] = da1
-            Dov[4, k] = da2
-            Dov[5, k] = 0.0
-        else:
-            j = k - 3
-            B[0, j] = -dE0
-            B[1, j] = -dE1
-            B[2, j] = -dE2
-            Doi[0, j] = 0.0
-            Doi[1, j] = dfr1
-            Doi[2, j] = dfr2
-            Doi[3, j] = 0.0
-            Doi[4, j] = 0.0
-            Doi[5, j] = 0.0
+        sgn = -1.0 if inputs else 1.0
+        M3[0, j] = sgn * dE0
+        M3[1, j] = sgn * dE1
+        M3[2, j] = sgn * dE2
+        M6[0, j] = dfn
+        M6[1, j] = dfr1
+        M6[2, j] = dfr2
+        M6[3, j] = da1
+        M6[4, j] = da2
+        M6[5, j] = 0.0
+
+
+@_jit
+def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
+    """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
+    v = (f_n, alpha) exactly as `_residual`, and J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3);
+    wk (N_WK) keeps what the derivatives along d need (`_wedge_directions`)."""
+    fn, a1, a2 = v[0], v[1], v[2]
+    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, x, cx, d, fn, a1, a2)
+    scale_n = cx[1]
+    f0 = x[5]
+    rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
+    r_ef = rs
+    Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
+    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
+    _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E)
+    out[0] = fn
+    out[1] = fn * (a1 + q1)
+    out[2] = fn * (a2 + q2)
+    out[3] = a1
+    out[4] = a2
+    out[5] = f0
+    out[6] = lam
+    # d phi/d fn = 1/k_n; d k_n/d fn = n_e k_n/f_n (0 below the floor);
+    # d k_sec/d fn = (1 - k_sec/k_n)/d(phi) (0 on the degenerate secant)
+    dkn = pp[NE] * kn / fn if _on_power_law(pp, fn) else 0.0
+    dks = 0.0 if _secant_degenerate(pp, dphi) else (1.0 - ksec / kn) / dphi
+    fn_a, expo = x[0], cx[2]
+    wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN] = fn, a1, a2, kn, dkn
+    wk[WK_KR], wk[WK_DKR] = kr, pp[KRR] * dks
+    wk[WK_W1] = d[1] - expo * x[1] / fn_a
+    wk[WK_W2] = d[2] - expo * x[2] / fn_a
+    wk[WK_Z1], wk[WK_Z2], wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM] = z1, z2, rho, rho_s, rs, lam
+    wk[WK_Q1], wk[WK_Q2], wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE] = q1, q2, Rn, h1, h2, scale_n
+    _wedge_directions(pp, wk, ab, False, J, Dov)
+
+
+@_jit
+def _wedge_inputs(pp, wk, ab, B, Doi):
+    """B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3), d = (d_n, d_r1, d_r2), of the
+    open-wedge evaluation stored in wk by `_wedge_eval`."""
+    _wedge_directions(pp, wk, ab, True, B, Doi)
+
+
+@_jit
+def _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, inputs, B, Doi):
+    """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
+    v = (f_n, alpha) exactly as `_residual`, J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3)
+    and, where `inputs`, B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3) for
+    d = (d_n, d_r1, d_r2) (`_wedge_eval`, then `_wedge_inputs`).  The chain through the
+    normal law, the secant, z, rho = |z|, the multiplier and q is written out; the normal
+    flow (r_ef = r_s fixed on the open wedge) by hand; the hardening map, whatever its mode,
+    by one complex step of `_hardening` alone along each direction."""
+    wk = np.empty(N_WK)
+    _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk)
+    if inputs:
+        _wedge_inputs(pp, wk, ab, B, Doi)
 
 
 @_jit_inline
@@ -548,7 +578,7 @@ def _max_abs(E, n):
     return r
 
 
-N_WR, N_WZ = 30, 32  # sizes of the real and complex work vectors of `_substep`
+N_WR, N_WZ = 30 + N_WK, 32  # sizes of the real and complex work vectors of `_substep`
 
 
 @_jit
@@ -581,7 +611,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         _elastic_tangent(pp, x, d, nin, T, kn_t, ksec_t, dphi_t, wz)
         vg[0] = 0.0
         return _OPEN if open_c else _ELASTIC
-    v, E, out, cx, vt, Et = wr[0:5], wr[5:10], wr[10:17], wr[17:20], wr[20:25], wr[25:30]
+    v, E, out, cx, vt, Et, wk = wr[0:5], wr[5:10], wr[10:17], wr[17:20], wr[20:25], wr[25:30], wr[30:]
     J, Dov, rhs, B, Doi = wm[0, :5, :5], wm[1, :6, :5], wm[2, :5, :1], wm[3, :5, :nin], wm[4, :6, :nin]
     vc, xc, dc, Ec, oc, cxc, cxp = wz[0:5], wz[5:11], wz[11:14], wz[14:19], wz[19:26], wz[26:29], wz[29:32]
     # Newton on v, from the given start (the return of a nearby increment), else from the
@@ -605,7 +635,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     # on the open wedge each evaluation of the residual brings its Jacobian (the one at
     # the accepted iterate is the one the next Newton step needs)
     if wedge:
-        _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, False, B, Doi)
+        _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk)
     else:
         _residual(pp, x, cx, d, v, ab, ad, E, out)
     prev = np.inf
@@ -644,7 +674,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
             for i in range(5):
                 vt[i] = v[i] + step * rhs[i, 0] if i < nu else v[i]
             if wedge:
-                _wedge_jacobian(pp, x, cx, d, vt, ab, ad, Et, out, J, Dov, False, B, Doi)
+                _wedge_eval(pp, x, cx, d, vt, ab, ad, Et, out, J, Dov, wk)
             else:
                 _residual(pp, x, cx, d, vt, ab, ad, Et, out)
             if _max_abs(Et, nu) <= max(res, 10 * tol) or ls == 5:
@@ -659,8 +689,8 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         else:
             return _NOCONV
     closed = wedge and nin == 3 and not collapsed
-    if closed:  # the end state with J, Dov, B, Doi for the tangent
-        _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, True, B, Doi)
+    if closed:  # E, out, J, Dov are those of the last evaluation, at v: B, Doi for the tangent
+        _wedge_inputs(pp, wk, ab, B, Doi)
     else:
         _residual(pp, x, cx, d, v, ab, ad, E, out)
     # contacts pulled open, or whose return lands on a negative multiplier, keep the
@@ -679,7 +709,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     # d out/d in = d out/d in|_v - d out/d v J_v^-1 dE/d in|_v
     if not closed:
         if wedge:
-            _wedge_jacobian(pp, x, cx, d, v, ab, ad, Et, out, J, Dov, False, B, Doi)
+            _wedge_eval(pp, x, cx, d, v, ab, ad, Et, out, J, Dov, wk)
         else:
             _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov)
         for i in range(5):
