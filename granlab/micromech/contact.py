@@ -211,7 +211,14 @@ def _normal_flow(pp, a1, a2, q1, q2, r_ef, ad):
 @_jit_inline
 def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
     """d alpha per unit multiplier (paper Eq. 5): h_eff r_ef (ab s - alpha), with k_n = kn
-    at f_n = fn and q = r_ef s.  h_eff [1/mm] by the code in pp[HMODE] (HARDENING_SCALES):
+    at f_n = fn and q = r_ef s (h_eff: `_h_eff`)."""
+    h_eff = _h_eff(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
+    return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
+
+
+@_jit_inline
+def _h_eff(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
+    """The hardening scale h_eff [1/mm] of Eq. 5 by the code in pp[HMODE] (HARDENING_SCALES):
     0 h; 1 h k_n/f_n; 2 h k_r/f_n; 3 h m k_r/f_n; 4 h/d50; 5 (Chang & Hicher's hyperbola)
     h (k_r/f_n) |1 - alpha.s/ab| / ab, whose rate along s is (h k_r/f_n)(1 - alpha.s/ab)^2;
     6 (SANISAND's b0 ~ (p/p_at)^-1/2 per unit strain) h (f_ref/f_n)^(1/2) / d50."""
@@ -233,7 +240,19 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
         if u.real < 0.0:
             u = -u
         h_eff = pp[H] * pp[KRR] * kn / fn * u / ab
-    return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
+    return h_eff
+
+
+@_jit_inline
+def _h_eff_dfn(pp, fn, kn, dkn, h_eff):
+    """d h_eff/d f_n (real arithmetic) with d k_n/d f_n = dkn, for every code but 5 (whose
+    h_eff depends on alpha and q too: complex step)."""
+    mode = pp[HMODE]
+    if mode == 1.0 or mode == 2.0 or mode == 3.0:
+        return h_eff * (dkn / kn - 1.0 / fn)
+    if mode == 6.0:
+        return -0.5 * h_eff / fn
+    return 0.0
 
 
 @_jit
@@ -271,16 +290,16 @@ def _x_consts(pp, x, cx):
 
 
 @_jit_inline
-def _slip_trial(pp, x, cx, d, fn, a1, a2):
-    """The normal law at fn (phi, k_n), the secant from the committed force (k_sec, d(phi)),
-    k_r = k_rR k_sec and z = x_r + k_r (d_r - X exp(-V r_s) x_r / f_n,a) - f_n alpha."""
-    fn_a = x[0]
+def _slip_trial(pp, fn_a, xr1, xr2, phi_a, kn_fn_a, expo, d1, d2, fn, a1, a2):
+    """The normal law at fn (phi, k_n), the secant from the committed force fn_a (k_sec,
+    d(phi)), k_r = k_rR k_sec and z = x_r + k_r (d_r - X exp(-V r_s) x_r / f_n,a) - f_n alpha,
+    from the committed x_r = (xr1, xr2) and its `_x_consts` (phi_a, kn_fn_a, expo).
+    Scalars only: an inlined helper that takes arrays costs reference counting."""
     phi_n, kn = _normal_law(pp, fn)
-    ksec, dphi = _secant_of(pp, fn_a, cx[0], cx[1] * fn_a, fn, phi_n)
+    ksec, dphi = _secant_of(pp, fn_a, phi_a, kn_fn_a * fn_a, fn, phi_n)
     kr = pp[KRR] * ksec
-    expo = cx[2]
-    z1 = x[1] + kr * (d[1] - expo * x[1] / fn_a) - fn * a1
-    z2 = x[2] + kr * (d[2] - expo * x[2] / fn_a) - fn * a2
+    z1 = xr1 + kr * (d1 - expo * xr1 / fn_a) - fn * a1
+    z2 = xr2 + kr * (d2 - expo * xr2 / fn_a) - fn * a2
     return phi_n, kn, ksec, dphi, kr, z1, z2
 
 
@@ -298,11 +317,10 @@ def _wedge(pp, fn, f0, kr, z1, z2):
 
 
 @_jit_inline
-def _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E):
-    """The residuals of the normal law (scaled) and of the hardening of alpha."""
-    E[0] = (dphi - (d[0] - lam * Rn)) * scale_n
-    E[1] = a1 - x[3] - lam * h1
-    E[2] = a2 - x[4] - lam * h2
+def _flow_residual(xa1, xa2, d0, scale_n, dphi, lam, Rn, a1, a2, h1, h2):
+    """The residuals of the normal law (scaled) and of the hardening of alpha from the
+    committed alpha = (xa1, xa2)."""
+    return (dphi - (d0 - lam * Rn)) * scale_n, a1 - xa1 - lam * h1, a2 - xa2 - lam * h2
 
 
 @_jit
@@ -317,7 +335,8 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
     Writes the residuals E and the end state out = (f_n, f_r, alpha, f_n0, lam)."""
     fn_a, f0_a = x[0], x[5]
     fn, a1, a2 = v[0], v[1], v[2]
-    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, x, cx, d, fn, a1, a2)
+    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, fn_a, x[1], x[2], cx[0], cx[1], cx[2], d[1], d[2],
+                                                    fn, a1, a2)
     scale_n = cx[1]
     if pp[CAP] == 0.0:
         f0 = f0_a + 0.0 * fn
@@ -337,7 +356,7 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
         fr2 = fn * a2 + z2
     Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
-    _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E)
+    E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     if pp[CAP] != 0.0:
         E[3] = (f0 - f0_a - lam * _cap_hardening(pp, f0, Rn)) / f0_a
         E[4] = (z1 * z1 + z2 * z2 - (pp[M] * fn) ** 2 * _cap_g(pp, fn, f0)) / (pp[M] * fn_a) ** 2
@@ -456,75 +475,68 @@ def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
 
 # the quantities of one open-wedge evaluation that its derivatives reuse (`_wedge_eval`)
 (WK_FN, WK_A1, WK_A2, WK_KN, WK_DKN, WK_KR, WK_DKR, WK_W1, WK_W2, WK_Z1, WK_Z2, WK_RHO, WK_RHOS,
- WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE) = _WK = range(21)
+ WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE, WK_HE, WK_DHE) = _WK = range(23)
 N_WK = len(_WK)
 
 
 @_jit_inline
-def _wedge_directions(pp, wk, ab, inputs, M3, M6):
-    """Three directional derivatives of the open-wedge evaluation stored in wk: along
-    v = (f_n, alpha) (inputs False: M3 = J = dE/dv, M6 = Dov = d out[:6]/dv) or along
-    d = (d_n, d_r1, d_r2) (inputs True: M3 = B = -dE/dd, M6 = Doi = d out[:6]/dd)."""
-    fn, a1, a2, kn, dkn = wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN]
-    kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
-    rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
-    Rn, h1, h2, scale_n = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE]
+def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rho, rho_s, rs, lam, q1, q2,
+                     Rn, h1, h2, scale_n, he, dhe):
+    """The derivative of an open-wedge evaluation (its quantities given, with h_eff = he and
+    d h_eff/d f_n = dhe) along direction k: v_k = (f_n, alpha)_k for k < 3,
+    d_(k-3) = (d_n, d_r1, d_r2)_(k-3) for k >= 3.  Returns (dE0, dE1, dE2, d f_r1, d f_r2).
+    The hardening map by hand (r_ef = r_s fixed), by one complex step for code 5."""
     r_ef = rs
-    live = rho > 0.0
     h = COMPLEX_STEP
-    for j in range(3):
-        # direction k: v_k (k < 3), d_(k-3) (k >= 3)
-        k = j + 3 if inputs else j
-        dfn = 1.0 if k == 0 else 0.0
-        da1 = 1.0 if k == 1 else 0.0
-        da2 = 1.0 if k == 2 else 0.0
-        dd0 = 1.0 if k == 3 else 0.0
-        dd1 = 1.0 if k == 4 else 0.0
-        dd2 = 1.0 if k == 5 else 0.0
-        dkr_k = dkr * dfn
-        dz1 = dkr_k * w1 + kr * dd1 - dfn * a1 - fn * da1
-        dz2 = dkr_k * w2 + kr * dd2 - dfn * a2 - fn * da2
-        drho = (z1 * dz1 + z2 * dz2) / rho if live else 0.0
-        dlam = (drho - rs * dfn) / (kr * rs) - lam * dkr_k / kr
-        dq1 = rs * (dz1 - z1 * drho / rho_s) / rho_s
-        dq2 = rs * (dz2 - z2 * drho / rho_s) / rho_s
-        dRn = -pp[AD] * (da1 * q1 + a1 * dq1 + da2 * q2 + a2 * dq2)
+    dfn = 1.0 if k == 0 else 0.0
+    da1 = 1.0 if k == 1 else 0.0
+    da2 = 1.0 if k == 2 else 0.0
+    dd0 = 1.0 if k == 3 else 0.0
+    dd1 = 1.0 if k == 4 else 0.0
+    dd2 = 1.0 if k == 5 else 0.0
+    dkr_k = dkr * dfn
+    dz1 = dkr_k * w1 + kr * dd1 - dfn * a1 - fn * da1
+    dz2 = dkr_k * w2 + kr * dd2 - dfn * a2 - fn * da2
+    drho = (z1 * dz1 + z2 * dz2) / rho if rho > 0.0 else 0.0
+    dlam = (drho - rs * dfn) / (kr * rs) - lam * dkr_k / kr
+    dq1 = rs * (dz1 - z1 * drho / rho_s) / rho_s
+    dq2 = rs * (dz2 - z2 * drho / rho_s) / rho_s
+    dRn = -pp[AD] * (da1 * q1 + a1 * dq1 + da2 * q2 + a2 * dq2)
+    if pp[HMODE] == 5.0:
         c1, c2 = _hardening(pp, complex(fn, h * dfn), complex(kn, h * (dkn * dfn)), complex(a1, h * da1),
                             complex(a2, h * da2), complex(q1, h * dq1), complex(q2, h * dq2),
                             complex(r_ef, 0.0), ab)
         dh1 = c1.imag / h
         dh2 = c2.imag / h
-        dE0 = (dfn / kn - dd0 + dlam * Rn + lam * dRn) * scale_n
-        dE1 = da1 - dlam * h1 - lam * dh1
-        dE2 = da2 - dlam * h2 - lam * dh2
-        dfr1 = dfn * (a1 + q1) + fn * (da1 + dq1)
-        dfr2 = dfn * (a2 + q2) + fn * (da2 + dq2)
-        sgn = -1.0 if inputs else 1.0
-        M3[0, j] = sgn * dE0
-        M3[1, j] = sgn * dE1
-        M3[2, j] = sgn * dE2
-        M6[0, j] = dfn
-        M6[1, j] = dfr1
-        M6[2, j] = dfr2
-        M6[3, j] = da1
-        M6[4, j] = da2
-        M6[5, j] = 0.0
+    else:
+        dhe_k = dhe * dfn
+        dh1 = dhe_k * (ab * q1 - r_ef * a1) + he * (ab * dq1 - r_ef * da1)
+        dh2 = dhe_k * (ab * q2 - r_ef * a2) + he * (ab * dq2 - r_ef * da2)
+    dE0 = (dfn / kn - dd0 + dlam * Rn + lam * dRn) * scale_n
+    dE1 = da1 - dlam * h1 - lam * dh1
+    dE2 = da2 - dlam * h2 - lam * dh2
+    dfr1 = dfn * (a1 + q1) + fn * (da1 + dq1)
+    dfr2 = dfn * (a2 + q2) + fn * (da2 + dq2)
+    return dE0, dE1, dE2, dfr1, dfr2
 
 
 @_jit
 def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
     v = (f_n, alpha) exactly as `_residual`, and J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3);
-    wk (N_WK) keeps what the derivatives along d need (`_wedge_directions`)."""
+    wk (N_WK) keeps what the derivatives along d need (`_wedge_inputs`)."""
     fn, a1, a2 = v[0], v[1], v[2]
-    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, x, cx, d, fn, a1, a2)
+    fn_a, expo = x[0], cx[2]
+    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, fn_a, x[1], x[2], cx[0], cx[1], expo, d[1], d[2],
+                                                    fn, a1, a2)
     scale_n = cx[1]
     f0 = x[5]
     rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
     r_ef = rs
     Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
-    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
-    _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E)
+    he = _h_eff(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
+    h1, h2 = he * (ab * q1 - r_ef * a1), he * (ab * q2 - r_ef * a2)  # _hardening
+    E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     out[0] = fn
     out[1] = fn * (a1 + q1)
     out[2] = fn * (a2 + q2)
@@ -536,21 +548,48 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     # d k_sec/d fn = (1 - k_sec/k_n)/d(phi) (0 on the degenerate secant)
     dkn = pp[NE] * kn / fn if _on_power_law(pp, fn) else 0.0
     dks = 0.0 if _secant_degenerate(pp, dphi) else (1.0 - ksec / kn) / dphi
-    fn_a, expo = x[0], cx[2]
+    dkr = pp[KRR] * dks
+    dhe = _h_eff_dfn(pp, fn, kn, dkn, he)
+    w1 = d[1] - expo * x[1] / fn_a
+    w2 = d[2] - expo * x[2] / fn_a
+    for k in range(3):
+        dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2,
+                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, he, dhe)
+        J[0, k] = dE0
+        J[1, k] = dE1
+        J[2, k] = dE2
+        Dov[0, k] = 1.0 if k == 0 else 0.0
+        Dov[1, k] = dfr1
+        Dov[2, k] = dfr2
+        Dov[3, k] = 1.0 if k == 1 else 0.0
+        Dov[4, k] = 1.0 if k == 2 else 0.0
+        Dov[5, k] = 0.0
     wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN] = fn, a1, a2, kn, dkn
-    wk[WK_KR], wk[WK_DKR] = kr, pp[KRR] * dks
-    wk[WK_W1] = d[1] - expo * x[1] / fn_a
-    wk[WK_W2] = d[2] - expo * x[2] / fn_a
+    wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2] = kr, dkr, w1, w2
     wk[WK_Z1], wk[WK_Z2], wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM] = z1, z2, rho, rho_s, rs, lam
     wk[WK_Q1], wk[WK_Q2], wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE] = q1, q2, Rn, h1, h2, scale_n
-    _wedge_directions(pp, wk, ab, False, J, Dov)
+    wk[WK_HE], wk[WK_DHE] = he, dhe
 
 
 @_jit
 def _wedge_inputs(pp, wk, ab, B, Doi):
     """B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3), d = (d_n, d_r1, d_r2), of the
     open-wedge evaluation stored in wk by `_wedge_eval`."""
-    _wedge_directions(pp, wk, ab, True, B, Doi)
+    fn, a1, a2, kn, dkn = wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN]
+    kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
+    rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
+    Rn, h1, h2, scale_n, he, dhe = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE], wk[WK_HE], wk[WK_DHE]
+    for j in range(3):
+        dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, j + 3, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1,
+                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, he,
+                                                     dhe)
+        B[0, j] = -dE0
+        B[1, j] = -dE1
+        B[2, j] = -dE2
+        for i in (0, 3, 4, 5):
+            Doi[i, j] = 0.0
+        Doi[1, j] = dfr1
+        Doi[2, j] = dfr2
 
 
 @_jit
