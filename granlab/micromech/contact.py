@@ -48,6 +48,10 @@ COMPLEX_STEP = 1e-30
 
 _jit = nb.njit(cache=True, nogil=True)
 _jit_inline = nb.njit(cache=True, nogil=True, inline="always")  # small helpers of the hot path
+# the kernel's functions that allocate nothing and return no array: compiled without the
+# reference counting of their array arguments and views (numba's `_nrt` option), which
+# otherwise costs two atomic operations per array and call, a third of a contact return
+_jit_noref = nb.njit(cache=True, nogil=True, _nrt=False)
 
 # layout of the packed parameter vector
 (KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HMODE, CAP, NCAP, RHOC, TOL, SUBSTEPS,
@@ -279,7 +283,7 @@ def _trial(pp, x, d, xo):
     return kn_t, ksec, dphi
 
 
-@_jit
+@_jit_noref
 def _x_consts(pp, x, cx):
     """What the return needs of the committed state alone: phi(f_n), k_n(f_n) / f_n and
     the X-term factor X exp(-V r_s) (computed once per return, not per residual)."""
@@ -323,7 +327,7 @@ def _flow_residual(xa1, xa2, d0, scale_n, dphi, lam, Rn, a1, a2, h1, h2):
     return (dphi - (d0 - lam * Rn)) * scale_n, a1 - xa1 - lam * h1, a2 - xa2 - lam * h2
 
 
-@_jit
+@_jit_noref
 def _residual(pp, x, cx, d, v, ab, ad, E, out):
     """Backward-Euler return from the committed state x = (f_n, f_r, alpha, f_n0) under
     the increment d = (d_n, d_r), at the trial unknowns v.
@@ -370,7 +374,7 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
 
 
 # ------------------------------------------------------------------ the kernel
-@_jit
+@_jit_noref
 def _solve_small(A, B, n, k):
     """Solve A[:n,:n] Y = B[:n,:k] in place (Gauss, partial pivoting); B holds Y.
     Returns False if A is singular or not finite."""
@@ -406,7 +410,7 @@ def _solve_small(A, B, n, k):
     return True
 
 
-@_jit
+@_jit_noref
 def _trial_tangent(pp, x, d, nin, T, xc, dc, oc):
     """T[:, k] = d(trial state)/d(input k), inputs (d_n, d_r, then x), by complex step.
     xc (6,), dc (3,), oc (6,): complex work arrays."""
@@ -456,7 +460,7 @@ def _elastic_tangent(pp, x, d, nin, T, kn_t, ksec, dphi, wz):
         _trial_tangent(pp, x, d, nin, T, wz[5:11], wz[11:14], wz[19:26])
 
 
-@_jit
+@_jit_noref
 def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
     """J = dE/dv and Dov = d out/dv at v, by complex step on the residual code."""
     h = COMPLEX_STEP
@@ -520,7 +524,7 @@ def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rh
     return dE0, dE1, dE2, dfr1, dfr2
 
 
-@_jit
+@_jit_noref
 def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
     v = (f_n, alpha) exactly as `_residual`, and J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3);
@@ -571,7 +575,7 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     wk[WK_HE], wk[WK_DHE] = he, dhe
 
 
-@_jit
+@_jit_noref
 def _wedge_inputs(pp, wk, ab, B, Doi):
     """B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3), d = (d_n, d_r1, d_r2), of the
     open-wedge evaluation stored in wk by `_wedge_eval`."""
@@ -626,7 +630,7 @@ def _work():
     return np.zeros(N_WR), np.zeros((5, 6, 9)), np.zeros(N_WZ, np.complex128)
 
 
-@_jit
+@_jit_noref
 def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     """Integrate the increment d from x.  Writes the end state xo (6,) and
     T (6, nin) = d xo / d (d, x)[:nin].  vg (5,): a starting point of the return
@@ -786,7 +790,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
 MAX_SPLIT = 16  # a contact whose return fails is re-integrated in up to this many substeps
 
 
-@_jit
+@_jit_noref
 def _integrate_one(pp, x, dd_a, ab, ad, n_sub, vg, T, Tacc, Tn, xo, d, wr, wm, wz):
     """One contact from x (overwritten by the end state) over dd_a in n_sub equal
     substeps; Tacc receives d(end state)/d(dd_a).  wr, wm, wz: work arrays (`_work`).
