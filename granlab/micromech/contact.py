@@ -215,14 +215,7 @@ def _normal_flow(pp, a1, a2, q1, q2, r_ef, ad):
 @_jit_inline
 def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
     """d alpha per unit multiplier (paper Eq. 5): h_eff r_ef (ab s - alpha), with k_n = kn
-    at f_n = fn and q = r_ef s (h_eff: `_h_eff`)."""
-    h_eff = _h_eff(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
-    return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
-
-
-@_jit_inline
-def _h_eff(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
-    """The hardening scale h_eff [1/mm] of Eq. 5 by the code in pp[HMODE] (HARDENING_SCALES):
+    at f_n = fn and q = r_ef s.  h_eff [1/mm] by the code in pp[HMODE] (HARDENING_SCALES):
     0 h; 1 h k_n/f_n; 2 h k_r/f_n; 3 h m k_r/f_n; 4 h/d50; 5 (Chang & Hicher's hyperbola)
     h (k_r/f_n) |1 - alpha.s/ab| / ab, whose rate along s is (h k_r/f_n)(1 - alpha.s/ab)^2;
     6 (SANISAND's b0 ~ (p/p_at)^-1/2 per unit strain) h (f_ref/f_n)^(1/2) / d50."""
@@ -244,19 +237,7 @@ def _h_eff(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
         if u.real < 0.0:
             u = -u
         h_eff = pp[H] * pp[KRR] * kn / fn * u / ab
-    return h_eff
-
-
-@_jit_inline
-def _h_eff_dfn(pp, fn, kn, dkn, h_eff):
-    """d h_eff/d f_n (real arithmetic) with d k_n/d f_n = dkn, for every code but 5 (whose
-    h_eff depends on alpha and q too: complex step)."""
-    mode = pp[HMODE]
-    if mode == 1.0 or mode == 2.0 or mode == 3.0:
-        return h_eff * (dkn / kn - 1.0 / fn)
-    if mode == 6.0:
-        return -0.5 * h_eff / fn
-    return 0.0
+    return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
 
 
 @_jit
@@ -479,17 +460,17 @@ def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
 
 # the quantities of one open-wedge evaluation that its derivatives reuse (`_wedge_eval`)
 (WK_FN, WK_A1, WK_A2, WK_KN, WK_DKN, WK_KR, WK_DKR, WK_W1, WK_W2, WK_Z1, WK_Z2, WK_RHO, WK_RHOS,
- WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE, WK_HE, WK_DHE) = _WK = range(23)
+ WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE) = _WK = range(21)
 N_WK = len(_WK)
 
 
 @_jit_inline
 def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rho, rho_s, rs, lam, q1, q2,
-                     Rn, h1, h2, scale_n, he, dhe):
-    """The derivative of an open-wedge evaluation (its quantities given, with h_eff = he and
-    d h_eff/d f_n = dhe) along direction k: v_k = (f_n, alpha)_k for k < 3,
-    d_(k-3) = (d_n, d_r1, d_r2)_(k-3) for k >= 3.  Returns (dE0, dE1, dE2, d f_r1, d f_r2).
-    The hardening map by hand (r_ef = r_s fixed), by one complex step for code 5."""
+                     Rn, h1, h2, scale_n):
+    """The derivative of an open-wedge evaluation (its quantities given) along direction k:
+    v_k = (f_n, alpha)_k for k < 3, d_(k-3) = (d_n, d_r1, d_r2)_(k-3) for k >= 3.
+    Returns (dE0, dE1, dE2, d f_r1, d f_r2).  The hardening map, whatever its scale, by one
+    complex step of `_hardening` (r_ef = r_s fixed on the open wedge)."""
     r_ef = rs
     h = COMPLEX_STEP
     dfn = 1.0 if k == 0 else 0.0
@@ -506,16 +487,11 @@ def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rh
     dq1 = rs * (dz1 - z1 * drho / rho_s) / rho_s
     dq2 = rs * (dz2 - z2 * drho / rho_s) / rho_s
     dRn = -pp[AD] * (da1 * q1 + a1 * dq1 + da2 * q2 + a2 * dq2)
-    if pp[HMODE] == 5.0:
-        c1, c2 = _hardening(pp, complex(fn, h * dfn), complex(kn, h * (dkn * dfn)), complex(a1, h * da1),
-                            complex(a2, h * da2), complex(q1, h * dq1), complex(q2, h * dq2),
-                            complex(r_ef, 0.0), ab)
-        dh1 = c1.imag / h
-        dh2 = c2.imag / h
-    else:
-        dhe_k = dhe * dfn
-        dh1 = dhe_k * (ab * q1 - r_ef * a1) + he * (ab * dq1 - r_ef * da1)
-        dh2 = dhe_k * (ab * q2 - r_ef * a2) + he * (ab * dq2 - r_ef * da2)
+    c1, c2 = _hardening(pp, complex(fn, h * dfn), complex(kn, h * (dkn * dfn)), complex(a1, h * da1),
+                        complex(a2, h * da2), complex(q1, h * dq1), complex(q2, h * dq2),
+                        complex(r_ef, 0.0), ab)
+    dh1 = c1.imag / h
+    dh2 = c2.imag / h
     dE0 = (dfn / kn - dd0 + dlam * Rn + lam * dRn) * scale_n
     dE1 = da1 - dlam * h1 - lam * dh1
     dE2 = da2 - dlam * h2 - lam * dh2
@@ -538,8 +514,7 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
     r_ef = rs
     Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
-    he = _h_eff(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
-    h1, h2 = he * (ab * q1 - r_ef * a1), he * (ab * q2 - r_ef * a2)  # _hardening
+    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     out[0] = fn
     out[1] = fn * (a1 + q1)
@@ -553,12 +528,11 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     dkn = pp[NE] * kn / fn if _on_power_law(pp, fn) else 0.0
     dks = 0.0 if _secant_degenerate(pp, dphi) else (1.0 - ksec / kn) / dphi
     dkr = pp[KRR] * dks
-    dhe = _h_eff_dfn(pp, fn, kn, dkn, he)
     w1 = d[1] - expo * x[1] / fn_a
     w2 = d[2] - expo * x[2] / fn_a
     for k in range(3):
         dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2,
-                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, he, dhe)
+                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n)
         J[0, k] = dE0
         J[1, k] = dE1
         J[2, k] = dE2
@@ -572,7 +546,6 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2] = kr, dkr, w1, w2
     wk[WK_Z1], wk[WK_Z2], wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM] = z1, z2, rho, rho_s, rs, lam
     wk[WK_Q1], wk[WK_Q2], wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE] = q1, q2, Rn, h1, h2, scale_n
-    wk[WK_HE], wk[WK_DHE] = he, dhe
 
 
 @_jit_noref
@@ -582,11 +555,10 @@ def _wedge_inputs(pp, wk, ab, B, Doi):
     fn, a1, a2, kn, dkn = wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN]
     kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
     rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
-    Rn, h1, h2, scale_n, he, dhe = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE], wk[WK_HE], wk[WK_DHE]
+    Rn, h1, h2, scale_n = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE]
     for j in range(3):
         dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, j + 3, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1,
-                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, he,
-                                                     dhe)
+                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n)
         B[0, j] = -dE0
         B[1, j] = -dE1
         B[2, j] = -dE2
