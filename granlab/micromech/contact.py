@@ -602,6 +602,15 @@ def _work():
     return np.zeros(N_WR), np.zeros((5, 6, 9)), np.zeros(N_WZ, np.complex128)
 
 
+@_jit
+def _contact_work():
+    """The work arrays of `_integrate_contacts`: those of `_substep` (`_work`) and
+    x, xo (6), d (3), T (6, 9), Tacc, Tn (6, 3), vz (5); allocated once per caller."""
+    wr, wm, wz = _work()
+    return (wr, wm, wz, np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((6, 9)), np.zeros((6, 3)),
+            np.zeros((6, 3)), np.zeros(5))
+
+
 @_jit_noref
 def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     """Integrate the increment d from x.  Writes the end state xo (6,) and
@@ -804,16 +813,16 @@ def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, s
     contact that failed even so, or -1.
     The kernel reads the packed parameters as a tuple (a value: no reference counting of
     the array in every helper it is passed to)."""
-    pp = to_fixed_tuple(pp, N_PACKED)
+    return _integrate_contacts(to_fixed_tuple(pp, N_PACKED), fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al,
+                               o_f0, K, status, V, n_split, _contact_work())
+
+
+@_jit_noref
+def _integrate_contacts(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status, V, n_split, work):
+    """`_integrate_all` with the packed parameters as a tuple and its work arrays given
+    (`_contact_work`): what a caller that integrates many times calls."""
+    wr, wm, wz, x, xo, d, T, Tacc, Tn, vz = work
     n_base = int(pp[SUBSTEPS])
-    x = np.zeros(6)
-    xo = np.zeros(6)
-    d = np.zeros(3)
-    T = np.zeros((6, 9))
-    Tacc = np.zeros((6, 3))
-    Tn = np.zeros((6, 3))
-    vz = np.zeros(5)
-    wr, wm, wz = _work()
     for a in range(fn.shape[0]):
         n_sub = n_base
         while True:

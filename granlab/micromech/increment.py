@@ -21,7 +21,7 @@ import numpy as np
 
 # numba's on-disk cache of solve_fast holds its own copy of the contact kernel: the cache folder
 # is keyed by the sources of all compiled modules (_cache.py), so an edit of contact.py renews it
-from .contact import _integrate_all, _PLASTIC
+from .contact import N_PACKED, _PLASTIC, _contact_work, _integrate_contacts, to_fixed_tuple
 from .homogenize import _condensed_step, _tangent
 
 OK, BORDERED_TANGENT, FALLBACK = 0, 1, -1
@@ -138,6 +138,8 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
     dst = np.zeros(6)
     det = np.zeros(6)
     total_sub = 0
+    ppt = to_fixed_tuple(pp, N_PACKED)
+    work = _contact_work()  # of the contact kernel, once per increment
     # predictors: the best starting residual wins; a good one (< 0.05) ends the search
     best = np.inf
     have = False
@@ -147,7 +149,8 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
         for a in range(N):
             for i in range(5):
                 Vt[a, i] = 0.0
-        bad = _integrate_all(pp, fn, fr, al, fn0, cands[kc], ab, ad, t_fn, t_fr, t_al, t_f0, t_K, status, Vt, n_split)
+        bad = _integrate_contacts(ppt, fn, fr, al, fn0, cands[kc], ab, ad, t_fn, t_fr, t_al, t_f0, t_K, status, Vt,
+                                  n_split, work)
         if bad >= 0:
             continue
         _average(n, Q, wp, cval, t_fn, t_fr, dst)
@@ -207,7 +210,8 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
                 dst[i] = dsig[i] + step * dx[n3 + i]
                 det[i] = de[i] + step * dx[n3 + 6 + i] if mixed else de[i]
             Vt[:, :] = V
-            bad = _integrate_all(pp, fn, fr, al, fn0, ddt, ab, ad, t_fn, t_fr, t_al, t_f0, t_K, status, Vt, n_split)
+            bad = _integrate_contacts(ppt, fn, fr, al, fn0, ddt, ab, ad, t_fn, t_fr, t_al, t_f0, t_K, status, Vt,
+                                      n_split, work)
             if bad >= 0:
                 step *= 0.5
                 continue
