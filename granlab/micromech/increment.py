@@ -27,6 +27,7 @@ from .homogenize import _condensed_step, _tangent
 OK, BORDERED_TANGENT, FALLBACK = 0, 1, -1
 
 _jit = nb.njit(cache=True, nogil=True)
+_jit_noref = nb.njit(cache=True, nogil=True, _nrt=False)  # allocates nothing (contact._jit_noref)
 
 
 @_jit
@@ -48,19 +49,18 @@ def c_of(cm, ev):
     return cv, -cv * dl * (1.0 + e)
 
 
-@_jit
+@_jit_noref
 def _merit(L, G, sigma, dd, dsig, deps, fn_o, fr_o, cval, fscale, escale, mixed, M, Nm, b, rw, R):
     """The residual R (3N + 6 [+ 6]) of static localization, kinematic best fit [and the
     control rows] and its merit max(|R_c|/f_scale, |R_k|/e_scale [, |R_r| rw])."""
     N = fn_o.shape[0]
     n3 = 3 * N
-    s = sigma + dsig
     merit = 0.0
     for a in range(N):
         for i in range(3):
             loc = 0.0
             for j in range(6):
-                loc += L[a, i, j] * s[j]
+                loc += L[a, i, j] * (sigma[j] + dsig[j])
             f = fn_o[a] if i == 0 else fr_o[a, i - 1]
             r = f - cval * loc
             R[3 * a + i] = r
@@ -88,10 +88,13 @@ def _merit(L, G, sigma, dd, dsig, deps, fn_o, fr_o, cval, fscale, escale, mixed,
     return merit
 
 
-@_jit
-def _average(n, Q, wp, cval, fn_o, fr_o, out):
-    """sigma = (1/c) sum_a w'_a sym(n_a (x) f_a) in Voigt form (f_a in global components)."""
-    t = np.zeros((3, 3))
+@_jit_noref
+def _average(n, Q, wp, cval, fn_o, fr_o, out, t):
+    """sigma = (1/c) sum_a w'_a sym(n_a (x) f_a) in Voigt form (f_a in global components);
+    t: a (3, 3) work array."""
+    for i in range(3):
+        for j in range(3):
+            t[i, j] = 0.0
     for a in range(n.shape[0]):
         for j in range(3):
             fg = Q[a, 0, j] * fn_o[a] + Q[a, 1, j] * fr_o[a, 0] + Q[a, 2, j] * fr_o[a, 1]
@@ -140,6 +143,7 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
     total_sub = 0
     ppt = to_fixed_tuple(pp, N_PACKED)
     work = _contact_work()  # of the contact kernel, once per increment
+    t33 = np.empty((3, 3))
     # predictors: the best starting residual wins; a good one (< 0.05) ends the search
     best = np.inf
     have = False
@@ -153,7 +157,7 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
                                   n_split, work)
         if bad >= 0:
             continue
-        _average(n, Q, wp, cval, t_fn, t_fr, dst)
+        _average(n, Q, wp, cval, t_fn, t_fr, dst, t33)
         for i in range(6):
             dst[i] -= sigma[i]
         m = _merit(L, G, sigma, cands[kc], dst, de, t_fn, t_fr, cval, fscale, escale, mixed, M, Nm, b, rw, Rt)
