@@ -209,7 +209,14 @@ def _secant(pp, fn_a, fn):
 def _normal_flow(pp, a1, a2, q1, q2, r_ef, ad):
     """Plastic normal displacement per unit multiplier (paper Eq. 4), with
     q = r_ef s = (f_r - f_n alpha)/f_n:  D r_ef + exp(-V r_ef), D = A_d (ad - alpha.s)."""
-    return pp[AD] * (ad * r_ef - (a1 * q1 + a2 * q2)) + np.exp(-pp[V] * r_ef)
+    return _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, np.exp(-pp[V] * r_ef))
+
+
+@_jit_inline
+def _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, e):
+    """`_normal_flow` with e = exp(-V r_ef) given (on the open wedge r_ef = r_s = m, the same
+    for every evaluation of a return)."""
+    return pp[AD] * (ad * r_ef - (a1 * q1 + a2 * q2)) + e
 
 
 @_jit_inline
@@ -250,7 +257,8 @@ def _cap_hardening(pp, f0, Rn):
 @_jit_inline
 def _trial(pp, x, d, xo):
     """Elastic trial (exact for the power law along the increment): x -> xo.
-    Returns k_n at the trial force, the secant k_sec and d(phi) (for the tangent)."""
+    Returns k_n at the trial force, the secant k_sec and d(phi) (for the tangent), and
+    phi and k_n at the committed force (`_x_consts`)."""
     phi_a, kn_a = _normal_law(pp, x[0])
     fn_t = _phi_inv(pp, phi_a + d[0])
     phi_t, kn_t = _normal_law(pp, fn_t)
@@ -261,7 +269,7 @@ def _trial(pp, x, d, xo):
     xo[3] = x[3]
     xo[4] = x[4]
     xo[5] = x[5]
-    return kn_t, ksec, dphi
+    return kn_t, ksec, dphi, phi_a, kn_a
 
 
 @_jit_noref
@@ -501,10 +509,11 @@ def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rh
 
 
 @_jit_noref
-def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
+def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
     v = (f_n, alpha) exactly as `_residual`, and J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3);
-    wk (N_WK) keeps what the derivatives along d need (`_wedge_inputs`)."""
+    wk (N_WK) keeps what the derivatives along d need (`_wedge_inputs`).
+    ex = exp(-V r_s) of the open wedge (r_s = m)."""
     fn, a1, a2 = v[0], v[1], v[2]
     fn_a, expo = x[0], cx[2]
     phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, fn_a, x[1], x[2], cx[0], cx[1], expo, d[1], d[2],
@@ -513,7 +522,7 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk):
     f0 = x[5]
     rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
     r_ef = rs
-    Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
+    Rn = _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     out[0] = fn
@@ -578,7 +587,7 @@ def _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, inputs, B, Doi):
     flow (r_ef = r_s fixed on the open wedge) by hand; the hardening map, whatever its mode,
     by one complex step of `_hardening` alone along each direction."""
     wk = np.empty(N_WK)
-    _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk)
+    _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, np.exp(-pp[V] * _radius(pp, x[0], x[5])))
     if inputs:
         _wedge_inputs(pp, wk, ab, B, Doi)
 
@@ -624,7 +633,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     tol = pp[TOL]
     h = COMPLEX_STEP
     wedge = pp[ANALYTIC] != 0.0 and nu == 3
-    kn_t, ksec_t, dphi_t = _trial(pp, x, d, xo)
+    kn_t, ksec_t, dphi_t, phi_a, kn_a = _trial(pp, x, d, xo)
     fn_t = xo[0]
     open_c = x[0] <= pp[FFLOOR]
     z1 = xo[1] - fn_t * x[3]
@@ -650,7 +659,11 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         v[0] = fn_t if fn_t > 0.5 * x[0] else x[0]
         v[1], v[2], v[3] = x[3], x[4], x[5]
     vg[0] = 0.0
-    _x_consts(pp, x, cx)
+    # _x_consts of x, from the trial's normal law at x; exp(-V r_s) for every evaluation
+    ex = np.exp(-pp[V] * _radius(pp, x[0], x[5]))
+    cx[0] = phi_a
+    cx[1] = kn_a / x[0]
+    cx[2] = pp[X] * ex
     for i in range(6):
         xc[i] = x[i]
     for i in range(3):
@@ -659,7 +672,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     # on the open wedge each evaluation of the residual brings its Jacobian (the one at
     # the accepted iterate is the one the next Newton step needs)
     if wedge:
-        _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk)
+        _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex)
     else:
         _residual(pp, x, cx, d, v, ab, ad, E, out)
     prev = np.inf
@@ -698,7 +711,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
             for i in range(5):
                 vt[i] = v[i] + step * rhs[i, 0] if i < nu else v[i]
             if wedge:
-                _wedge_eval(pp, x, cx, d, vt, ab, ad, Et, out, J, Dov, wk)
+                _wedge_eval(pp, x, cx, d, vt, ab, ad, Et, out, J, Dov, wk, ex)
             else:
                 _residual(pp, x, cx, d, vt, ab, ad, Et, out)
             if _max_abs(Et, nu) <= max(res, 10 * tol) or ls == 5:
@@ -720,7 +733,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     # contacts pulled open, or whose return lands on a negative multiplier, keep the
     # elastic trial (with the floor stiffness of the normal law in tension)
     if collapsed or out[6] < 0.0:
-        kn_t, ksec_t, dphi_t = _trial(pp, x, d, xo)
+        kn_t, ksec_t, dphi_t, _, _ = _trial(pp, x, d, xo)
         _elastic_tangent(pp, x, d, nin, T, kn_t, ksec_t, dphi_t, wz)
         return _ELASTIC
     for i in range(6):
@@ -733,7 +746,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     # d out/d in = d out/d in|_v - d out/d v J_v^-1 dE/d in|_v
     if not closed:
         if wedge:
-            _wedge_eval(pp, x, cx, d, v, ab, ad, Et, out, J, Dov, wk)
+            _wedge_eval(pp, x, cx, d, v, ab, ad, Et, out, J, Dov, wk, ex)
         else:
             _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov)
         for i in range(5):
