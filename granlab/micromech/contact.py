@@ -31,8 +31,13 @@ By default the open wedge (no cap) takes the same derivatives in closed form, in
 arithmetic (`_wedge_jacobian`: the chain through the normal law, the secant, z, |z|, the
 multiplier and q written out; the hardening map, of whatever mode, by one complex step of
 `_hardening` alone per direction), and so does the elastic trial (`_trial_tangent_closed`);
-tests/test_contact_jacobian.py holds the two paths together.  The small helpers are inlined
-into their callers (numba IR inlining: no reference counting of their array arguments).
+tests/test_contact_jacobian.py holds the two paths together; the tangent of a converged
+open-wedge return reuses its last evaluation (`_wedge_eval`, then `_wedge_inputs`).
+Reference counting: numba increments and decrements every array argument of a jitted call,
+and every array passed to an inlined helper, atomically.  So the small helpers are inlined
+and take numbers, the packed parameters travel as a tuple inside the kernel
+(`_integrate_contacts`), and the functions that allocate nothing are compiled without
+reference counting (`_jit_noref`; an allocation there fails at compile time).
 Every loop is bounded; failures are reported, never hidden.
 """
 
