@@ -794,7 +794,18 @@ def _integrate_one(pp, x, dd_a, ab, ad, n_sub, vg, T, Tacc, Tn, xo, d, wr, wm, w
     """One contact from x (overwritten by the end state) over dd_a in n_sub equal
     substeps; Tacc receives d(end state)/d(dd_a).  wr, wm, wz: work arrays (`_work`).
     Returns the status (< 0: failure)."""
-    nin = 3 if n_sub == 1 else 9
+    if n_sub == 1:  # the chain below with x / 1 = x exactly: no divisions, no loop
+        for k in range(3):
+            d[k] = dd_a[k]
+        st = _substep(pp, x, d, ab, ad, xo, T, 3, vg, wr, wm, wz)
+        if st < 0:
+            return st
+        for i in range(6):
+            x[i] = xo[i]
+            for k in range(3):
+                Tacc[i, k] = T[i, k]
+        return st
+    nin = 9
     for k in range(3):
         d[k] = dd_a[k] / n_sub
     st_all = _ELASTIC
