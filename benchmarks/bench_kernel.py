@@ -6,8 +6,9 @@ of case (1) of bench.py (dense Hostun drained to 20 %, 37 directions, default nu
 
 Runs the test once recording every call's arguments, then replays those calls: medians (min,
 max) of the CPU time per call over repeats, and the whole test's CPU time for comparison.
-Measured on this 2-core machine (shared; medians of 7, old and new code back to back):
-214 -> 95 us per call (the test: 66 -> 47 ms of CPU).
+Measured on this 2-core machine (medians of 7, the code before and after issue 13's kernel
+work back to back, three times): 213-217 -> 98-101 us per call; the whole test 67-69 -> 49-50 ms
+of CPU (results bit-identical).
 """
 
 from __future__ import annotations
