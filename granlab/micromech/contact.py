@@ -31,8 +31,13 @@ By default the open wedge (no cap) takes the same derivatives in closed form, in
 arithmetic (`_wedge_jacobian`: the chain through the normal law, the secant, z, |z|, the
 multiplier and q written out; the hardening map, of whatever mode, by one complex step of
 `_hardening` alone per direction), and so does the elastic trial (`_trial_tangent_closed`);
-tests/test_contact_jacobian.py holds the two paths together.  The small helpers are inlined
-into their callers (numba IR inlining: no reference counting of their array arguments).
+tests/test_contact_jacobian.py holds the two paths together; the tangent of a converged
+open-wedge return reuses its last evaluation (`_wedge_eval`, then `_wedge_inputs`).
+Reference counting: numba increments and decrements every array argument of a jitted call,
+and every array passed to an inlined helper, atomically.  So the small helpers are inlined
+and take numbers, the packed parameters travel as a tuple inside the kernel
+(`_integrate_contacts`), and the functions that allocate nothing are compiled without
+reference counting (`_jit_noref`; an allocation there fails at compile time).
 Every loop is bounded; failures are reported, never hidden.
 """
 
@@ -42,6 +47,7 @@ from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
+from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import SimulationFailure
 
@@ -49,10 +55,15 @@ COMPLEX_STEP = 1e-30
 
 _jit = nb.njit(cache=True, nogil=True)
 _jit_inline = nb.njit(cache=True, nogil=True, inline="always")  # small helpers of the hot path
+# the kernel's functions that allocate nothing and return no array: compiled without the
+# reference counting of their array arguments and views (numba's `_nrt` option), which
+# otherwise costs two atomic operations per array and call, a third of a contact return
+_jit_noref = nb.njit(cache=True, nogil=True, _nrt=False)
 
 # layout of the packed parameter vector
 (KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HMODE, CAP, NCAP, RHOC, TOL, SUBSTEPS,
- MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC) = range(23)
+ MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC) = _LAYOUT = range(23)
+N_PACKED = len(_LAYOUT)  # the length of ContactParams.packed()
 HSCALED = HMODE  # the slot's former name (then a flag: 1 = k_n/f_n, 0 = per mm)
 # HMODE: the hardening scale h_eff of Eq. 5 as an integer code (docs/model.md section 4.3,
 # docs/hardening_scale.md); codes 0 and 1 keep the meaning of the former flag
@@ -208,7 +219,14 @@ def _secant(pp, fn_a, fn):
 def _normal_flow(pp, a1, a2, q1, q2, r_ef, ad):
     """Plastic normal displacement per unit multiplier (paper Eq. 4), with
     q = r_ef s = (f_r - f_n alpha)/f_n:  D r_ef + exp(-V r_ef), D = A_d (ad - alpha.s)."""
-    return pp[AD] * (ad * r_ef - (a1 * q1 + a2 * q2)) + np.exp(-pp[V] * r_ef)
+    return _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, np.exp(-pp[V] * r_ef))
+
+
+@_jit_inline
+def _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, e):
+    """`_normal_flow` with e = exp(-V r_ef) given (on the open wedge r_ef = r_s = m, the same
+    for every evaluation of a return)."""
+    return pp[AD] * (ad * r_ef - (a1 * q1 + a2 * q2)) + e
 
 
 @_jit_inline
@@ -249,7 +267,8 @@ def _cap_hardening(pp, f0, Rn):
 @_jit_inline
 def _trial(pp, x, d, xo):
     """Elastic trial (exact for the power law along the increment): x -> xo.
-    Returns k_n at the trial force, the secant k_sec and d(phi) (for the tangent)."""
+    Returns k_n at the trial force, the secant k_sec and d(phi) (for the tangent), and
+    phi and k_n at the committed force (`_x_consts`)."""
     phi_a, kn_a = _normal_law(pp, x[0])
     fn_t = _phi_inv(pp, phi_a + d[0])
     phi_t, kn_t = _normal_law(pp, fn_t)
@@ -260,10 +279,10 @@ def _trial(pp, x, d, xo):
     xo[3] = x[3]
     xo[4] = x[4]
     xo[5] = x[5]
-    return kn_t, ksec, dphi
+    return kn_t, ksec, dphi, phi_a, kn_a
 
 
-@_jit
+@_jit_noref
 def _x_consts(pp, x, cx):
     """What the return needs of the committed state alone: phi(f_n), k_n(f_n) / f_n and
     the X-term factor X exp(-V r_s) (computed once per return, not per residual)."""
@@ -274,16 +293,16 @@ def _x_consts(pp, x, cx):
 
 
 @_jit_inline
-def _slip_trial(pp, x, cx, d, fn, a1, a2):
-    """The normal law at fn (phi, k_n), the secant from the committed force (k_sec, d(phi)),
-    k_r = k_rR k_sec and z = x_r + k_r (d_r - X exp(-V r_s) x_r / f_n,a) - f_n alpha."""
-    fn_a = x[0]
+def _slip_trial(pp, fn_a, xr1, xr2, phi_a, kn_fn_a, expo, d1, d2, fn, a1, a2):
+    """The normal law at fn (phi, k_n), the secant from the committed force fn_a (k_sec,
+    d(phi)), k_r = k_rR k_sec and z = x_r + k_r (d_r - X exp(-V r_s) x_r / f_n,a) - f_n alpha,
+    from the committed x_r = (xr1, xr2) and its `_x_consts` (phi_a, kn_fn_a, expo).
+    Scalars only: an inlined helper that takes arrays costs reference counting."""
     phi_n, kn = _normal_law(pp, fn)
-    ksec, dphi = _secant_of(pp, fn_a, cx[0], cx[1] * fn_a, fn, phi_n)
+    ksec, dphi = _secant_of(pp, fn_a, phi_a, kn_fn_a * fn_a, fn, phi_n)
     kr = pp[KRR] * ksec
-    expo = cx[2]
-    z1 = x[1] + kr * (d[1] - expo * x[1] / fn_a) - fn * a1
-    z2 = x[2] + kr * (d[2] - expo * x[2] / fn_a) - fn * a2
+    z1 = xr1 + kr * (d1 - expo * xr1 / fn_a) - fn * a1
+    z2 = xr2 + kr * (d2 - expo * xr2 / fn_a) - fn * a2
     return phi_n, kn, ksec, dphi, kr, z1, z2
 
 
@@ -301,14 +320,13 @@ def _wedge(pp, fn, f0, kr, z1, z2):
 
 
 @_jit_inline
-def _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E):
-    """The residuals of the normal law (scaled) and of the hardening of alpha."""
-    E[0] = (dphi - (d[0] - lam * Rn)) * scale_n
-    E[1] = a1 - x[3] - lam * h1
-    E[2] = a2 - x[4] - lam * h2
+def _flow_residual(xa1, xa2, d0, scale_n, dphi, lam, Rn, a1, a2, h1, h2):
+    """The residuals of the normal law (scaled) and of the hardening of alpha from the
+    committed alpha = (xa1, xa2)."""
+    return (dphi - (d0 - lam * Rn)) * scale_n, a1 - xa1 - lam * h1, a2 - xa2 - lam * h2
 
 
-@_jit
+@_jit_noref
 def _residual(pp, x, cx, d, v, ab, ad, E, out):
     """Backward-Euler return from the committed state x = (f_n, f_r, alpha, f_n0) under
     the increment d = (d_n, d_r), at the trial unknowns v.
@@ -320,7 +338,8 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
     Writes the residuals E and the end state out = (f_n, f_r, alpha, f_n0, lam)."""
     fn_a, f0_a = x[0], x[5]
     fn, a1, a2 = v[0], v[1], v[2]
-    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, x, cx, d, fn, a1, a2)
+    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, fn_a, x[1], x[2], cx[0], cx[1], cx[2], d[1], d[2],
+                                                    fn, a1, a2)
     scale_n = cx[1]
     if pp[CAP] == 0.0:
         f0 = f0_a + 0.0 * fn
@@ -340,7 +359,7 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
         fr2 = fn * a2 + z2
     Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
-    _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E)
+    E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     if pp[CAP] != 0.0:
         E[3] = (f0 - f0_a - lam * _cap_hardening(pp, f0, Rn)) / f0_a
         E[4] = (z1 * z1 + z2 * z2 - (pp[M] * fn) ** 2 * _cap_g(pp, fn, f0)) / (pp[M] * fn_a) ** 2
@@ -354,7 +373,7 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
 
 
 # ------------------------------------------------------------------ the kernel
-@_jit
+@_jit_noref
 def _solve_small(A, B, n, k):
     """Solve A[:n,:n] Y = B[:n,:k] in place (Gauss, partial pivoting); B holds Y.
     Returns False if A is singular or not finite."""
@@ -390,7 +409,7 @@ def _solve_small(A, B, n, k):
     return True
 
 
-@_jit
+@_jit_noref
 def _trial_tangent(pp, x, d, nin, T, xc, dc, oc):
     """T[:, k] = d(trial state)/d(input k), inputs (d_n, d_r, then x), by complex step.
     xc (6,), dc (3,), oc (6,): complex work arrays."""
@@ -440,7 +459,7 @@ def _elastic_tangent(pp, x, d, nin, T, kn_t, ksec, dphi, wz):
         _trial_tangent(pp, x, d, nin, T, wz[5:11], wz[11:14], wz[19:26])
 
 
-@_jit
+@_jit_noref
 def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
     """J = dE/dv and Dov = d out/dv at v, by complex step on the residual code."""
     h = COMPLEX_STEP
@@ -457,24 +476,65 @@ def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
         vc[i] = v[i]
 
 
-@_jit
-def _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, inputs, B, Doi):
+# the quantities of one open-wedge evaluation that its derivatives reuse (`_wedge_eval`)
+(WK_FN, WK_A1, WK_A2, WK_KN, WK_DKN, WK_KR, WK_DKR, WK_W1, WK_W2, WK_Z1, WK_Z2, WK_RHO, WK_RHOS,
+ WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE) = _WK = range(21)
+N_WK = len(_WK)
+
+
+@_jit_inline
+def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rho, rho_s, rs, lam, q1, q2,
+                     Rn, h1, h2, scale_n):
+    """The derivative of an open-wedge evaluation (its quantities given) along direction k:
+    v_k = (f_n, alpha)_k for k < 3, d_(k-3) = (d_n, d_r1, d_r2)_(k-3) for k >= 3.
+    Returns (dE0, dE1, dE2, d f_r1, d f_r2).  The hardening map, whatever its scale, by one
+    complex step of `_hardening` (r_ef = r_s fixed on the open wedge)."""
+    r_ef = rs
+    h = COMPLEX_STEP
+    dfn = 1.0 if k == 0 else 0.0
+    da1 = 1.0 if k == 1 else 0.0
+    da2 = 1.0 if k == 2 else 0.0
+    dd0 = 1.0 if k == 3 else 0.0
+    dd1 = 1.0 if k == 4 else 0.0
+    dd2 = 1.0 if k == 5 else 0.0
+    dkr_k = dkr * dfn
+    dz1 = dkr_k * w1 + kr * dd1 - dfn * a1 - fn * da1
+    dz2 = dkr_k * w2 + kr * dd2 - dfn * a2 - fn * da2
+    drho = (z1 * dz1 + z2 * dz2) / rho if rho > 0.0 else 0.0
+    dlam = (drho - rs * dfn) / (kr * rs) - lam * dkr_k / kr
+    dq1 = rs * (dz1 - z1 * drho / rho_s) / rho_s
+    dq2 = rs * (dz2 - z2 * drho / rho_s) / rho_s
+    dRn = -pp[AD] * (da1 * q1 + a1 * dq1 + da2 * q2 + a2 * dq2)
+    c1, c2 = _hardening(pp, complex(fn, h * dfn), complex(kn, h * (dkn * dfn)), complex(a1, h * da1),
+                        complex(a2, h * da2), complex(q1, h * dq1), complex(q2, h * dq2),
+                        complex(r_ef, 0.0), ab)
+    dh1 = c1.imag / h
+    dh2 = c2.imag / h
+    dE0 = (dfn / kn - dd0 + dlam * Rn + lam * dRn) * scale_n
+    dE1 = da1 - dlam * h1 - lam * dh1
+    dE2 = da2 - dlam * h2 - lam * dh2
+    dfr1 = dfn * (a1 + q1) + fn * (da1 + dq1)
+    dfr2 = dfn * (a2 + q2) + fn * (da2 + dq2)
+    return dE0, dE1, dE2, dfr1, dfr2
+
+
+@_jit_noref
+def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
-    v = (f_n, alpha) exactly as `_residual`, J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3)
-    and, where `inputs`, B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3) for
-    d = (d_n, d_r1, d_r2).  The chain through the normal law, the secant, z, rho = |z|, the
-    multiplier and q is written out here; the normal flow (r_ef = r_s fixed on the open
-    wedge) by hand; the hardening map, whatever its mode, by one complex step of
-    `_hardening` alone along each direction."""
+    v = (f_n, alpha) exactly as `_residual`, and J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3);
+    wk (N_WK) keeps what the derivatives along d need (`_wedge_inputs`).
+    ex = exp(-V r_s) of the open wedge (r_s = m)."""
     fn, a1, a2 = v[0], v[1], v[2]
-    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, x, cx, d, fn, a1, a2)
+    fn_a, expo = x[0], cx[2]
+    phi_n, kn, ksec, dphi, kr, z1, z2 = _slip_trial(pp, fn_a, x[1], x[2], cx[0], cx[1], expo, d[1], d[2],
+                                                    fn, a1, a2)
     scale_n = cx[1]
     f0 = x[5]
     rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
     r_ef = rs
-    Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
+    Rn = _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
-    _flow_residual(x, d, scale_n, dphi, lam, Rn, a1, a2, h1, h2, E)
+    E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     out[0] = fn
     out[1] = fn * (a1 + q1)
     out[2] = fn * (a2 + q2)
@@ -487,58 +547,59 @@ def _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, inputs, B, Doi):
     dkn = pp[NE] * kn / fn if _on_power_law(pp, fn) else 0.0
     dks = 0.0 if _secant_degenerate(pp, dphi) else (1.0 - ksec / kn) / dphi
     dkr = pp[KRR] * dks
-    fn_a, expo = x[0], cx[2]
     w1 = d[1] - expo * x[1] / fn_a
     w2 = d[2] - expo * x[2] / fn_a
-    live = rho > 0.0
-    h = COMPLEX_STEP
-    for k in range(6 if inputs else 3):
-        # direction k: v_k (k < 3), d_(k-3) (k >= 3)
-        dfn = 1.0 if k == 0 else 0.0
-        da1 = 1.0 if k == 1 else 0.0
-        da2 = 1.0 if k == 2 else 0.0
-        dd0 = 1.0 if k == 3 else 0.0
-        dd1 = 1.0 if k == 4 else 0.0
-        dd2 = 1.0 if k == 5 else 0.0
-        dkr_k = dkr * dfn
-        dz1 = dkr_k * w1 + kr * dd1 - dfn * a1 - fn * da1
-        dz2 = dkr_k * w2 + kr * dd2 - dfn * a2 - fn * da2
-        drho = (z1 * dz1 + z2 * dz2) / rho if live else 0.0
-        dlam = (drho - rs * dfn) / (kr * rs) - lam * dkr_k / kr
-        dq1 = rs * (dz1 - z1 * drho / rho_s) / rho_s
-        dq2 = rs * (dz2 - z2 * drho / rho_s) / rho_s
-        dRn = -pp[AD] * (da1 * q1 + a1 * dq1 + da2 * q2 + a2 * dq2)
-        c1, c2 = _hardening(pp, complex(fn, h * dfn), complex(kn, h * (dkn * dfn)), complex(a1, h * da1),
-                            complex(a2, h * da2), complex(q1, h * dq1), complex(q2, h * dq2),
-                            complex(r_ef, 0.0), ab)
-        dh1 = c1.imag / h
-        dh2 = c2.imag / h
-        dE0 = (dfn / kn - dd0 + dlam * Rn + lam * dRn) * scale_n
-        dE1 = da1 - dlam * h1 - lam * dh1
-        dE2 = da2 - dlam * h2 - lam * dh2
-        dfr1 = dfn * (a1 + q1) + fn * (da1 + dq1)
-        dfr2 = dfn * (a2 + q2) + fn * (da2 + dq2)
-        if k < 3:
-            J[0, k] = dE0
-            J[1, k] = dE1
-            J[2, k] = dE2
-            Dov[0, k] = dfn
-            Dov[1, k] = dfr1
-            Dov[2, k] = dfr2
-            Dov[3, k] = da1
-            Dov[4, k] = da2
-            Dov[5, k] = 0.0
-        else:
-            j = k - 3
-            B[0, j] = -dE0
-            B[1, j] = -dE1
-            B[2, j] = -dE2
-            Doi[0, j] = 0.0
-            Doi[1, j] = dfr1
-            Doi[2, j] = dfr2
-            Doi[3, j] = 0.0
-            Doi[4, j] = 0.0
-            Doi[5, j] = 0.0
+    for k in range(3):
+        dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2,
+                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n)
+        J[0, k] = dE0
+        J[1, k] = dE1
+        J[2, k] = dE2
+        Dov[0, k] = 1.0 if k == 0 else 0.0
+        Dov[1, k] = dfr1
+        Dov[2, k] = dfr2
+        Dov[3, k] = 1.0 if k == 1 else 0.0
+        Dov[4, k] = 1.0 if k == 2 else 0.0
+        Dov[5, k] = 0.0
+    wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN] = fn, a1, a2, kn, dkn
+    wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2] = kr, dkr, w1, w2
+    wk[WK_Z1], wk[WK_Z2], wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM] = z1, z2, rho, rho_s, rs, lam
+    wk[WK_Q1], wk[WK_Q2], wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE] = q1, q2, Rn, h1, h2, scale_n
+
+
+@_jit_noref
+def _wedge_inputs(pp, wk, ab, B, Doi):
+    """B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3), d = (d_n, d_r1, d_r2), of the
+    open-wedge evaluation stored in wk by `_wedge_eval`."""
+    fn, a1, a2, kn, dkn = wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN]
+    kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
+    rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
+    Rn, h1, h2, scale_n = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE]
+    for j in range(3):
+        dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, j + 3, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1,
+                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n)
+        B[0, j] = -dE0
+        B[1, j] = -dE1
+        B[2, j] = -dE2
+        for i in (0, 3, 4, 5):
+            Doi[i, j] = 0.0
+        Doi[1, j] = dfr1
+        Doi[2, j] = dfr2
+
+
+@_jit
+def _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, inputs, B, Doi):
+    """Open wedge (pp[CAP] == 0), real arithmetic: the residual E (3) and out (7) at
+    v = (f_n, alpha) exactly as `_residual`, J = dE/dv (3, 3), Dov = d out[:6]/dv (6, 3)
+    and, where `inputs`, B = -dE/dd (3, 3) and Doi = d out[:6]/dd (6, 3) for
+    d = (d_n, d_r1, d_r2) (`_wedge_eval`, then `_wedge_inputs`).  The chain through the
+    normal law, the secant, z, rho = |z|, the multiplier and q is written out; the normal
+    flow (r_ef = r_s fixed on the open wedge) by hand; the hardening map, whatever its mode,
+    by one complex step of `_hardening` alone along each direction."""
+    wk = np.empty(N_WK)
+    _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, np.exp(-pp[V] * _radius(pp, x[0], x[5])))
+    if inputs:
+        _wedge_inputs(pp, wk, ab, B, Doi)
 
 
 @_jit_inline
@@ -551,7 +612,7 @@ def _max_abs(E, n):
     return r
 
 
-N_WR, N_WZ = 30, 32  # sizes of the real and complex work vectors of `_substep`
+N_WR, N_WZ = 30 + N_WK, 32  # sizes of the real and complex work vectors of `_substep`
 
 
 @_jit
@@ -561,6 +622,15 @@ def _work():
 
 
 @_jit
+def _contact_work():
+    """The work arrays of `_integrate_contacts`: those of `_substep` (`_work`) and
+    x, xo (6), d (3), T (6, 9), Tacc, Tn (6, 3), vz (5); allocated once per caller."""
+    wr, wm, wz = _work()
+    return (wr, wm, wz, np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((6, 9)), np.zeros((6, 3)),
+            np.zeros((6, 3)), np.zeros(5))
+
+
+@_jit_noref
 def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     """Integrate the increment d from x.  Writes the end state xo (6,) and
     T (6, nin) = d xo / d (d, x)[:nin].  vg (5,): a starting point of the return
@@ -573,7 +643,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     tol = pp[TOL]
     h = COMPLEX_STEP
     wedge = pp[ANALYTIC] != 0.0 and nu == 3
-    kn_t, ksec_t, dphi_t = _trial(pp, x, d, xo)
+    kn_t, ksec_t, dphi_t, phi_a, kn_a = _trial(pp, x, d, xo)
     fn_t = xo[0]
     open_c = x[0] <= pp[FFLOOR]
     z1 = xo[1] - fn_t * x[3]
@@ -584,7 +654,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         _elastic_tangent(pp, x, d, nin, T, kn_t, ksec_t, dphi_t, wz)
         vg[0] = 0.0
         return _OPEN if open_c else _ELASTIC
-    v, E, out, cx, vt, Et = wr[0:5], wr[5:10], wr[10:17], wr[17:20], wr[20:25], wr[25:30]
+    v, E, out, cx, vt, Et, wk = wr[0:5], wr[5:10], wr[10:17], wr[17:20], wr[20:25], wr[25:30], wr[30:]
     J, Dov, rhs, B, Doi = wm[0, :5, :5], wm[1, :6, :5], wm[2, :5, :1], wm[3, :5, :nin], wm[4, :6, :nin]
     vc, xc, dc, Ec, oc, cxc, cxp = wz[0:5], wz[5:11], wz[11:14], wz[14:19], wz[19:26], wz[26:29], wz[29:32]
     # Newton on v, from the given start (the return of a nearby increment), else from the
@@ -599,7 +669,11 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         v[0] = fn_t if fn_t > 0.5 * x[0] else x[0]
         v[1], v[2], v[3] = x[3], x[4], x[5]
     vg[0] = 0.0
-    _x_consts(pp, x, cx)
+    # _x_consts of x, from the trial's normal law at x; exp(-V r_s) for every evaluation
+    ex = np.exp(-pp[V] * _radius(pp, x[0], x[5]))
+    cx[0] = phi_a
+    cx[1] = kn_a / x[0]
+    cx[2] = pp[X] * ex
     for i in range(6):
         xc[i] = x[i]
     for i in range(3):
@@ -608,7 +682,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     # on the open wedge each evaluation of the residual brings its Jacobian (the one at
     # the accepted iterate is the one the next Newton step needs)
     if wedge:
-        _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, False, B, Doi)
+        _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex)
     else:
         _residual(pp, x, cx, d, v, ab, ad, E, out)
     prev = np.inf
@@ -647,7 +721,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
             for i in range(5):
                 vt[i] = v[i] + step * rhs[i, 0] if i < nu else v[i]
             if wedge:
-                _wedge_jacobian(pp, x, cx, d, vt, ab, ad, Et, out, J, Dov, False, B, Doi)
+                _wedge_eval(pp, x, cx, d, vt, ab, ad, Et, out, J, Dov, wk, ex)
             else:
                 _residual(pp, x, cx, d, vt, ab, ad, Et, out)
             if _max_abs(Et, nu) <= max(res, 10 * tol) or ls == 5:
@@ -662,14 +736,14 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         else:
             return _NOCONV
     closed = wedge and nin == 3 and not collapsed
-    if closed:  # the end state with J, Dov, B, Doi for the tangent
-        _wedge_jacobian(pp, x, cx, d, v, ab, ad, E, out, J, Dov, True, B, Doi)
+    if closed:  # E, out, J, Dov are those of the last evaluation, at v: B, Doi for the tangent
+        _wedge_inputs(pp, wk, ab, B, Doi)
     else:
         _residual(pp, x, cx, d, v, ab, ad, E, out)
     # contacts pulled open, or whose return lands on a negative multiplier, keep the
     # elastic trial (with the floor stiffness of the normal law in tension)
     if collapsed or out[6] < 0.0:
-        kn_t, ksec_t, dphi_t = _trial(pp, x, d, xo)
+        kn_t, ksec_t, dphi_t, _, _ = _trial(pp, x, d, xo)
         _elastic_tangent(pp, x, d, nin, T, kn_t, ksec_t, dphi_t, wz)
         return _ELASTIC
     for i in range(6):
@@ -682,7 +756,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     # d out/d in = d out/d in|_v - d out/d v J_v^-1 dE/d in|_v
     if not closed:
         if wedge:
-            _wedge_jacobian(pp, x, cx, d, v, ab, ad, Et, out, J, Dov, False, B, Doi)
+            _wedge_eval(pp, x, cx, d, v, ab, ad, Et, out, J, Dov, wk, ex)
         else:
             _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov)
         for i in range(5):
@@ -720,12 +794,23 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
 MAX_SPLIT = 16  # a contact whose return fails is re-integrated in up to this many substeps
 
 
-@_jit
+@_jit_noref
 def _integrate_one(pp, x, dd_a, ab, ad, n_sub, vg, T, Tacc, Tn, xo, d, wr, wm, wz):
     """One contact from x (overwritten by the end state) over dd_a in n_sub equal
     substeps; Tacc receives d(end state)/d(dd_a).  wr, wm, wz: work arrays (`_work`).
     Returns the status (< 0: failure)."""
-    nin = 3 if n_sub == 1 else 9
+    if n_sub == 1:  # the chain below with x / 1 = x exactly: no divisions, no loop
+        for k in range(3):
+            d[k] = dd_a[k]
+        st = _substep(pp, x, d, ab, ad, xo, T, 3, vg, wr, wm, wz)
+        if st < 0:
+            return st
+        for i in range(6):
+            x[i] = xo[i]
+            for k in range(3):
+                Tacc[i, k] = T[i, k]
+        return st
+    nin = 9
     for k in range(3):
         d[k] = dd_a[k] / n_sub
     st_all = _ELASTIC
@@ -759,16 +844,19 @@ def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, s
     solution of one backward-Euler step) is integrated again from its committed state
     in 4, 16, ... up to MAX_SPLIT times more substeps: the same scheme on a finer
     subdivision; n_split (N,) receives the substeps used.  Returns the index of a
-    contact that failed even so, or -1."""
+    contact that failed even so, or -1.
+    The kernel reads the packed parameters as a tuple (a value: no reference counting of
+    the array in every helper it is passed to)."""
+    return _integrate_contacts(to_fixed_tuple(pp, N_PACKED), fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al,
+                               o_f0, K, status, V, n_split, _contact_work())
+
+
+@_jit_noref
+def _integrate_contacts(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status, V, n_split, work):
+    """`_integrate_all` with the packed parameters as a tuple and its work arrays given
+    (`_contact_work`): what a caller that integrates many times calls."""
+    wr, wm, wz, x, xo, d, T, Tacc, Tn, vz = work
     n_base = int(pp[SUBSTEPS])
-    x = np.zeros(6)
-    xo = np.zeros(6)
-    d = np.zeros(3)
-    T = np.zeros((6, 9))
-    Tacc = np.zeros((6, 3))
-    Tn = np.zeros((6, 3))
-    vz = np.zeros(5)
-    wr, wm, wz = _work()
     for a in range(fn.shape[0]):
         n_sub = n_base
         while True:
