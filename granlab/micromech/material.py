@@ -205,52 +205,52 @@ class Material:
             rw = self.numerics.equilibrium_tol / (control.tol * control.scale)
         else:
             M, Nm, b, rw = _EYE6, _EYE6, _ZERO6, _ZERO6
-        o = dict(dsig=np.empty(6), dd=np.empty((N, 3)), deps=np.empty(6), fn=np.empty(N),
-                 fr=np.empty((N, 2)), al=np.empty((N, 2)), f0=np.empty(N), K=np.empty((N, 3, 3)),
-                 D=np.empty((6, 6)), S=np.empty((3 * N, 6)), W=np.empty((N, 3)), Lc=np.empty((N, 3, 6)))
+        # the outputs: fresh arrays each call (the new state adopts them)
+        dsig, dd, deps_o, fn, f0 = np.empty(6), np.empty((N, 3)), np.empty(6), np.empty(N), np.empty(N)
+        fr, al, K, W = np.empty((N, 2)), np.empty((N, 2)), np.empty((N, 3, 3)), np.empty((N, 3))
+        D, S, Lc = np.empty((6, 6)), np.empty((3 * N, 6)), np.empty((N, 3, 6))
         stats = np.zeros(4)
         try:
             st = solve_fast(self.packed, cp.L, cp.G, cp.n, cp.Q, cp.wp, state.sigma, state.fn, state.fr,
-                            state.al, state.fn0, np.stack(dd0), deps, ab, ad, self.numerics.equilibrium_tol,
-                            self.numerics.max_iterations, mixed, M, Nm, b, rw, cm, o["dsig"], o["dd"],
-                            o["deps"], o["fn"], o["fr"], o["al"], o["f0"], o["K"], o["D"], o["S"], o["W"],
-                            o["Lc"], stats)
+                            state.al, state.fn0, dd0, deps, ab, ad, self.numerics.equilibrium_tol,
+                            self.numerics.max_iterations, mixed, M, Nm, b, rw, cm, dsig, dd, deps_o, fn, fr,
+                            al, f0, K, D, S, W, Lc, stats)
         except Exception:  # noqa: BLE001 - a singular reduced system: the general solver decides
             return None
         if st == FALLBACK:
             return None
-        D, S = o["D"], o["S"]
         if st == BORDERED_TANGENT:
-            tangent = macro_tangent(cp, o["K"], o["Lc"], o["W"])
+            tangent = macro_tangent(cp, K, Lc, W)
             if tangent is None:
                 return None
             D, S = tangent
         info = SolveInfo(True, int(stats[0]), float(stats[1]), int(stats[2]), int(stats[3]))
-        return o["dsig"], o["dd"], (o["fn"], o["fr"], o["al"], o["f0"]), D, S, info, o["deps"]
+        return dsig, dd, (fn, fr, al, f0), D, S, info, deps_o
 
     def _advance(self, state: State, deps: np.ndarray, control: Control | None):
         e = state.e
-        p_kPa = float(np.sum(state.sigma[:3])) / 3.0 / KPA
+        sg = state.sigma
+        p_kPa = float(sg[0] + sg[1] + sg[2]) / 3.0 / KPA
         cm = self._coupling_model(e)
         ab, ad = self.bounds(e, p_kPa)
         N = state.fn.size
         # predictors: linearised about the last increment; the last increment scaled;
         # the uniform-strain (Voigt) field.  The material Newton starts from the best.
-        dd_lin = (state.dd_last.reshape(-1) + state.S_last @ (deps - state.deps_last)).reshape(N, 3)
+        dd0 = np.empty((3, N, 3))  # the compiled increment takes them stacked; the general solver, each
+        dd0[0] = (state.dd_last.reshape(-1) + state.S_last @ (deps - state.deps_last)).reshape(N, 3)
         nl = float(np.dot(state.deps_last, state.deps_last))
-        dd_scaled = state.dd_last * (float(np.dot(deps, state.deps_last)) / nl if nl > 0 else 0.0)
-        dd_voigt = np.einsum("aij,aj->ai", self.coupling.Q,
-                             self.params.d50_mm * np.einsum("ij,aj->ai", to_tensor(deps), self.rule.n))
-        dd0 = [dd_lin, dd_scaled, dd_voigt]
+        dd0[1] = state.dd_last * (float(np.dot(deps, state.deps_last)) / nl if nl > 0 else 0.0)
+        dd0[2] = np.einsum("aij,aj->ai", self.coupling.Q,
+                           self.params.d50_mm * np.einsum("ij,aj->ai", to_tensor(deps), self.rule.n))
         fn0 = state.fn0
         out = self._solve_fast(state, cm, deps, dd0, ab, ad, control) if self.numerics.compiled else None
         if out is None:  # the general solver (and the located failures)
             out = solve_increment(self.coupling, self.contact, lambda ev: c_of(cm, ev), state.sigma,
-                                  state.fn, state.fr, state.al, fn0, deps, dd0, ab, ad,
+                                  state.fn, state.fr, state.al, fn0, deps, list(dd0), ab, ad,
                                   self.numerics.equilibrium_tol, self.numerics.max_iterations, control,
                                   pp=self.packed)
         dsig, dd, (fn, fr, al, f0), D, S, info, deps = out
-        e_new = e - (1.0 + e) * float(np.sum(deps[:3]))
+        e_new = e - (1.0 + e) * float(deps[0] + deps[1] + deps[2])
         try:
             self._check_e(e_new)
         except MaterialError as exc:
