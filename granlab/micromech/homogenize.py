@@ -269,7 +269,9 @@ def _tangent(K, Lc, G, W, D, S):
 
 def _direction(J: np.ndarray, rhs: np.ndarray, kind: str):
     """Solve J x = rhs: LU ('newton') or the minimum-norm least-squares solution of the
-    row- and column-equilibrated system ('min-norm', SVD with a relative cut 1e-10)."""
+    row- and column-equilibrated system ('min-norm': LAPACK's complete orthogonal factorization
+    with column pivoting, gelsy, rank cut at 1e-10 relative; the minimum-norm solution as an SVD
+    gives it, at half the cost of one on the 537 x 537 systems of lebedev_31)."""
     import scipy.linalg as sla  # only the general solver's bordered system needs it
 
     if kind == "newton":
@@ -287,8 +289,11 @@ def _direction(J: np.ndarray, rhs: np.ndarray, kind: str):
     Jr = J * r[:, None]
     c = 1.0 / np.maximum(np.max(np.abs(Jr), axis=0), 1e-300)
     try:
-        y = np.linalg.lstsq(Jr * c[None, :], rhs * (r[:, None] if rhs.ndim == 2 else r), rcond=1e-10)[0]
-    except np.linalg.LinAlgError:
+        y = sla.lstsq(Jr * c[None, :], rhs * (r[:, None] if rhs.ndim == 2 else r), cond=1e-10,
+                      lapack_driver="gelsy", check_finite=False)[0]
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    if not np.all(np.isfinite(y)):
         return None
     return y * (c[:, None] if rhs.ndim == 2 else c)
 
