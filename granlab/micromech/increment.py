@@ -104,6 +104,35 @@ def _average(n, Q, wp, cval, fn_o, fr_o, out, t):
         out[k] = 0.5 * (t[i, j] + t[j, i]) / cval
 
 
+@_jit_noref
+def predictors(dd_last, S_last, deps_last, deps, Q, n, d50, out):
+    """The three starting points of the material Newton, written into out (3, N, 3): linearised
+    about the last increment, dd_last + S_last (deps - deps_last); the last increment scaled by
+    the projection of deps on deps_last; the uniform-strain (Voigt) field d50 Q_a (eps n_a)."""
+    N = dd_last.shape[0]
+    nl = 0.0
+    pr = 0.0
+    for j in range(6):
+        nl += deps_last[j] * deps_last[j]
+        pr += deps[j] * deps_last[j]
+    scale = pr / nl if nl > 0 else 0.0
+    # the strain tensor (tensor shear components)
+    e00, e11, e22, e12, e02, e01 = deps[0], deps[1], deps[2], deps[3], deps[4], deps[5]
+    for a in range(N):
+        for i in range(3):
+            s = 0.0
+            for j in range(6):
+                s += S_last[3 * a + i, j] * (deps[j] - deps_last[j])
+            out[0, a, i] = dd_last[a, i] + s
+            out[1, a, i] = dd_last[a, i] * scale
+        n0, n1, n2 = n[a, 0], n[a, 1], n[a, 2]
+        t0 = d50 * (e00 * n0 + e01 * n1 + e02 * n2)
+        t1 = d50 * (e01 * n0 + e11 * n1 + e12 * n2)
+        t2 = d50 * (e02 * n0 + e12 * n1 + e22 * n2)
+        for i in range(3):
+            out[2, a, i] = Q[a, i, 0] * t0 + Q[a, i, 1] * t1 + Q[a, i, 2] * t2
+
+
 @_jit
 def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, tol, max_iter,
                mixed, M, Nm, b, rw, cm, o_dsig, o_dd, o_deps, o_fn, o_fr, o_al, o_f0, o_K, o_D, o_S,
@@ -269,4 +298,4 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
     return BORDERED_TANGENT
 
 
-__all__ = ["solve_fast", "c_of", "OK", "BORDERED_TANGENT", "FALLBACK"]
+__all__ = ["solve_fast", "predictors", "c_of", "OK", "BORDERED_TANGENT", "FALLBACK"]

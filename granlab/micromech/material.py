@@ -29,9 +29,9 @@ from .contact import HARDENING_SCALES, ContactParams
 from .critical_state import bounding_ratios, critical_void_ratio
 from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_coupling, macro_tangent,
                          solve_increment)
-from .increment import BORDERED_TANGENT, FALLBACK, c_of, solve_fast
+from .increment import BORDERED_TANGENT, FALLBACK, c_of, predictors, solve_fast
 from .state import State
-from .voigt import to_tensor, to_voigt
+from .voigt import to_voigt
 from ..errors import GranlabError
 
 KPA = 1e-3  # MPa per kPa
@@ -237,11 +237,8 @@ class Material:
         # predictors: linearised about the last increment; the last increment scaled;
         # the uniform-strain (Voigt) field.  The material Newton starts from the best.
         dd0 = np.empty((3, N, 3))  # the compiled increment takes them stacked; the general solver, each
-        dd0[0] = (state.dd_last.reshape(-1) + state.S_last @ (deps - state.deps_last)).reshape(N, 3)
-        nl = float(np.dot(state.deps_last, state.deps_last))
-        dd0[1] = state.dd_last * (float(np.dot(deps, state.deps_last)) / nl if nl > 0 else 0.0)
-        dd0[2] = np.einsum("aij,aj->ai", self.coupling.Q,
-                           self.params.d50_mm * np.einsum("ij,aj->ai", to_tensor(deps), self.rule.n))
+        predictors(state.dd_last, state.S_last, state.deps_last, deps, self.coupling.Q, self.rule.n,
+                   self.params.d50_mm, dd0)
         fn0 = state.fn0
         out = self._solve_fast(state, cm, deps, dd0, ab, ad, control) if self.numerics.compiled else None
         if out is None:  # the general solver (and the located failures)
