@@ -10,6 +10,9 @@ import math
 
 import numpy as np
 
+SQRT_3_2, SQRT_2_3 = math.sqrt(1.5), math.sqrt(2.0 / 3.0)
+
+
 def to_tensor(v: np.ndarray) -> np.ndarray:
     """The symmetric 3x3 tensor of a Voigt vector (tensor shear components)."""
     v = np.asarray(v)
@@ -24,7 +27,7 @@ def to_voigt(t: np.ndarray) -> np.ndarray:
 
 def deviatoric_norm(v: np.ndarray) -> float:
     """sqrt(s:s) of the deviator of a Voigt tensor (plain floats: called per increment)."""
-    a, b, c, d, e, f = (float(x) for x in v[:6])
+    a, b, c, d, e, f = (v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v])[:6]
     m = (a + b + c) / 3.0
     return math.sqrt((a - m) ** 2 + (b - m) ** 2 + (c - m) ** 2 + 2.0 * (d * d + e * e + f * f))
 
@@ -32,11 +35,11 @@ def deviatoric_norm(v: np.ndarray) -> float:
 def q_invariant(sig: np.ndarray) -> float:
     """q = sqrt(3/2 s:s), signed by sigma_11 - (sigma_22 + sigma_33)/2 (negative in
     triaxial extension; equals sigma_a - sigma_r for triaxial states)."""
-    q = np.sqrt(1.5) * deviatoric_norm(sig)
-    return float(q if sig[0] - 0.5 * (sig[1] + sig[2]) >= 0 else -q)
+    q = SQRT_3_2 * deviatoric_norm(sig)
+    return q if float(sig[0]) - 0.5 * (float(sig[1]) + float(sig[2])) >= 0 else -q
 
 
 def eps_q_invariant(eps: np.ndarray) -> float:
     """eps_q = sqrt(2/3 e:e), signed like q (equals 2/3 (eps_a - eps_r) in triaxial)."""
-    g = np.sqrt(2.0 / 3.0) * deviatoric_norm(eps)
-    return float(g if eps[0] - 0.5 * (eps[1] + eps[2]) >= 0 else -g)
+    g = SQRT_2_3 * deviatoric_norm(eps)
+    return g if float(eps[0]) - 0.5 * (float(eps[1]) + float(eps[2])) >= 0 else -g
