@@ -424,7 +424,7 @@ class _StepRun:
             self.history.pop(0)
         self.hold_left = max(0, self.hold_left - 1)
         t.state, t.D = sol.state, sol.D
-        ctx.sigma, ctx.eps, ctx.e = sol.sigma.copy(), ctx.eps + sol.deps, sol.state.e
+        ctx.sigma, ctx.eps, ctx.e = sol.sigma, ctx.eps + sol.deps, sol.state.e  # new arrays (see Context.saved)
         self.kind.committed(ctx, h)
         self.n_inc += 1
         t.stats["increments"] += 1

@@ -47,8 +47,9 @@ class Context:
         return (float(s[0]) + float(s[1]) + float(s[2])) / 3.0
 
     def saved(self) -> dict:
-        """The fields a committed increment changes, copied (to undo it)."""
-        return dict(sigma=self.sigma.copy(), eps=self.eps.copy(), e=self.e, ramp_done=self.ramp_done,
+        """The fields a committed increment changes (to undo it).  sigma and eps are replaced by
+        new arrays at each commit, never written in place, so they are kept by reference."""
+        return dict(sigma=self.sigma, eps=self.eps, e=self.e, ramp_done=self.ramp_done,
                     cyc_sign=self.cyc_sign, reversals=self.reversals, cycle_eps_hist=list(self.cycle_eps_hist))
 
     def restore(self, saved: dict) -> None:

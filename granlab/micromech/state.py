@@ -47,14 +47,14 @@ class State:
         """A State over float arrays that the caller hands over and no longer writes: they are made
         read-only in place instead of copied (the material's own results, once per increment)."""
         st = object.__new__(cls)
-        for name, v in zip(_FIELDS, (sigma, e, fn, fr, al, fn0, dd_last, deps_last, S_last)):
-            if isinstance(v, np.ndarray):
-                if v.dtype != np.float64:
-                    v = _freeze(v)
-                v.setflags(write=False)
-            object.__setattr__(st, name, v)
-        object.__setattr__(st, "e", float(e))
+        d = st.__dict__
+        for name, v in zip(_ARRAYS, (sigma, fn, fr, al, fn0, dd_last, deps_last, S_last)):
+            if v.dtype != np.float64:
+                v = _freeze(v)
+            v.setflags(write=False)
+            d[name] = v
+        d["e"] = float(e)
         return st
 
 
-_FIELDS = tuple(f.name for f in fields(State))
+_ARRAYS = tuple(f.name for f in fields(State) if f.name != "e")
