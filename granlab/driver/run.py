@@ -166,7 +166,7 @@ def local_error(dsig, deps, D_start, p_kPa) -> float:
     Backward Euler takes the stress increment with the tangent at the end of the
     increment, forward Euler would take D_start d_eps; both are first order and their
     difference is twice the leading local error term, (1/2) d^2 sigma/d eps^2 h^2."""
-    return 0.5 * float(np.max(np.abs(dsig - D_start @ deps))) / max(abs(p_kPa), 1.0)
+    return 0.5 * float(np.abs(dsig - D_start @ deps).max()) / max(abs(p_kPa), 1.0)
 
 
 class _Rollback(Exception):

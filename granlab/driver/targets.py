@@ -8,7 +8,6 @@ target has come closer over STALL_CYCLES cycles.
 
 from __future__ import annotations
 
-import numpy as np
 
 from .. import config as C
 
@@ -23,10 +22,15 @@ _UNIT = {"q_kPa": " kPa", "p_kPa": " kPa", "sigma_a_kPa": " kPa"}
 
 def crossed(target: float, v0: float, v_old: float, v_new: float) -> bool:
     """Whether an increment from v_old to v_new passed the target, approached from v0."""
-    side = np.sign(target - v0)
+    side = _sign(target - v0)
     if side == 0:
         return True
-    return np.sign(target - v_new) != side
+    return _sign(target - v_new) != side
+
+
+def _sign(x: float) -> int:
+    """-1, 0 or 1 (0 for NaN, which then counts as crossed)."""
+    return (x > 0) - (x < 0)
 
 
 def targets_text(until, best: dict) -> str:
@@ -56,6 +60,9 @@ class Targets:
         self.p_liq = liquefaction_p_kPa
         self._check_start(kind)
         until = self.until
+        # the continuous targets of this step: (key, target value)
+        self.continuous = [] if until is None else \
+            [(k, getattr(until, k)) for k in CONTINUOUS if getattr(until, k) is not None]
         # targets watched for progress (the budget's stall check); cyclic steps move back and forth
         self.watch = [] if until is None or kind.cyclic else \
             [k for k in CONTINUOUS if getattr(until, k) is not None and k in q_start]
@@ -93,12 +100,9 @@ class Targets:
 
     def crossed(self, q_old: dict, q_new: dict) -> list:
         """('until', key, target) for each continuous target the increment passed."""
-        until = self.until
-        if until is None:
-            return []
-        return [("until", k, getattr(until, k)) for k in CONTINUOUS
-                if getattr(until, k) is not None and k in q_new
-                and crossed(getattr(until, k), self.q_start[k], q_old[k], q_new[k])]
+        q0 = self.q_start
+        return [("until", k, tv) for k, tv in self.continuous
+                if k in q_new and crossed(tv, q0[k], q_old[k], q_new[k])]
 
     def reached(self, q_now: dict, reversals: int) -> bool:
         """Whether a counted target (cycles, double amplitude) ends the step."""
