@@ -8,7 +8,6 @@ target has come closer over STALL_CYCLES cycles.
 
 from __future__ import annotations
 
-
 from .. import config as C
 
 STALL_INCREMENTS = 500  # a step stops when no until target came closer over this many increments ...
