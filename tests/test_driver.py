@@ -152,3 +152,20 @@ def test_failure_is_reported_not_raised():
     assert res.status == "failed"
     assert "step 1 (general)" in res.reason and "eps_a" in res.reason
     assert len(res.data) > 1 and np.all(np.isfinite(res.data.to_numpy(dtype=float)))
+
+
+def test_mixed_first_guess_solves_and_keeps_undetermined_directions_at_zero():
+    """The first guess of a mixed-control increment: the exact solution of a regular 6 x 6
+    system (elimination), and the minimum-norm one where a stress row has (near) zero
+    stiffness (its strain stays 0 instead of amplifying round-off)."""
+    from granlab.driver.control import _solve6
+
+    rng = np.random.default_rng(7)
+    J = rng.standard_normal((6, 6)) * 1e4
+    J[0] = [1, 0, 0, 0, 0, 0]  # a strain row
+    rhs = rng.standard_normal(6)
+    srow = np.array([False, True, True, True, True, True])
+    assert np.allclose(J @ _solve6(J, rhs, srow), rhs, rtol=1e-12, atol=1e-12)
+    Js = np.diag([1.0, 5e4, 5e4, 2e4, 2e4, 1e-10])  # no shear stiffness in 12
+    x = _solve6(Js, np.array([1e-3, 0, 0, 0, 0, 1e-12]), np.array([False, True, True, True, True, True]))
+    assert x[5] == 0.0 and x[0] == pytest.approx(1e-3)

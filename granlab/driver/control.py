@@ -72,7 +72,50 @@ def _solve6(J: np.ndarray, rhs: np.ndarray, stress_rows: np.ndarray) -> np.ndarr
         for j in range(6):
             A[i, j] = J[i, j] * w
         b[i] = rhs[i] * w
+    x = _solve_pivoted(A.copy(), b.copy())
+    if x is not None:
+        return x
     return np.linalg.lstsq(A, b, rcond=1e-9)[0]
+
+
+PIVOT_RATIO = 1e-7  # a 6 x 6 system whose smallest pivot is below this fraction of the largest is near-singular
+
+
+@nb.njit(cache=True, nogil=True)
+def _solve_pivoted(A, b):
+    """x with A x = b by Gaussian elimination with partial pivoting (A, b overwritten), or None
+    where the smallest pivot is below PIVOT_RATIO of the largest: near-singular, where the
+    minimum-norm solution decides the undetermined directions.  Its cost is a fifth of the
+    SVD's, the common case of every increment."""
+    n = 6
+    pmax, pmin = 0.0, np.inf
+    for k in range(n):
+        r = k
+        for i in range(k + 1, n):
+            if abs(A[i, k]) > abs(A[r, k]):
+                r = i
+        if r != k:
+            for j in range(n):
+                A[k, j], A[r, j] = A[r, j], A[k, j]
+            b[k], b[r] = b[r], b[k]
+        piv = abs(A[k, k])
+        pmax, pmin = max(pmax, piv), min(pmin, piv)
+        if piv == 0.0:
+            return None
+        for i in range(k + 1, n):
+            f = A[i, k] / A[k, k]
+            for j in range(k, n):
+                A[i, j] -= f * A[k, j]
+            b[i] -= f * b[k]
+    if not pmin > PIVOT_RATIO * pmax:
+        return None
+    x = np.empty(n)
+    for k in range(n - 1, -1, -1):
+        s = b[k]
+        for j in range(k + 1, n):
+            s -= A[k, j] * x[j]
+        x[k] = s / A[k, k]
+    return x
 
 
 def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess: np.ndarray,
