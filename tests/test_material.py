@@ -143,11 +143,10 @@ def test_step_size_convergence():
 ])
 def test_compiled_increment_equals_the_general_solver(steps):
     """The compiled increment (granlab.micromech.increment) is the general solver's algorithm
-    step by step: the same test through either gives the same rows within the solver's
-    tolerances.  The two evaluate the same residual with different rounding, so their Newton
-    iterates stop at slightly different points inside the tolerances (1e-9 on equilibrium,
-    1e-6 of p on the control rows); observed: 2e-9 in eps_a under stress control, 1e-10 and
-    below otherwise.  Bounds: 1e-8 on strains and e, 1e-6 of p on stresses."""
+    step by step: the same test through either, at fixed increments, gives the same rows.
+    The two evaluate the same residual with different rounding, so their iterates may differ
+    in the last digits; observed: 1e-16 in strains and e, 1e-12 kPa in stresses.  Bounds:
+    1e-12 on strains and e, 1e-9 of p (the equilibrium tolerance) on stresses."""
     import dataclasses
 
     import yaml
@@ -157,8 +156,10 @@ def test_compiled_increment_equals_the_general_solver(steps):
     from granlab.driver.run import build_material
 
     sand = yaml.safe_load(open(C.REPO_SANDS / "hostun.yaml"))
-    cfg = C.config_from_dict({"sand": sand, "tests": [{"name": "t", "initial": {"p_kPa": 100, "e0": 0.6},
-                                                        "steps": steps}]})
+    # fixed increments: the rows of both are at the same strains by construction (adaptive sizes
+    # would follow the last digits of each path's error estimate and move the rows apart)
+    cfg = C.config_from_dict({"sand": sand, "numerics": {"step_control": "fixed", "d_eps": 1e-3},
+                              "tests": [{"name": "t", "initial": {"p_kPa": 100, "e0": 0.6}, "steps": steps}]})
     out = []
     for compiled in (True, False):
         m = build_material(cfg, cfg.tests[0])
@@ -169,7 +170,7 @@ def test_compiled_increment_equals_the_general_solver(steps):
     a, b = out
     assert len(a.rows) == len(b.rows)
     p_max = np.max(np.abs(b.column("p_kPa")))
-    for col, atol in (("eps_a", 1e-8), ("eps_v", 1e-8), ("e", 1e-8), ("q_kPa", 1e-6 * p_max),
-                      ("p_kPa", 1e-6 * p_max)):
+    for col, atol in (("eps_a", 1e-12), ("eps_v", 1e-12), ("e", 1e-12), ("q_kPa", 1e-9 * p_max),
+                      ("p_kPa", 1e-9 * p_max)):
         x, y = a.column(col), b.column(col)
         assert np.max(np.abs(x - y)) <= atol, (col, np.max(np.abs(x - y)))

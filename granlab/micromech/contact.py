@@ -624,18 +624,23 @@ def _work():
 @_jit
 def _contact_work():
     """The work arrays of `_integrate_contacts`: those of `_substep` (`_work`) and
-    x, xo (6), d (3), T (6, 9), Tacc, Tn (6, 3), vz (5); allocated once per caller."""
+    x, xo (6), d (3), T (6, 9), Tacc, Tn (6, 3), vz (N_V); allocated once per caller."""
     wr, wm, wz = _work()
     return (wr, wm, wz, np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((6, 9)), np.zeros((6, 3)),
-            np.zeros((6, 3)), np.zeros(5))
+            np.zeros((6, 3)), np.zeros(N_V))
+
+
+# the start of a return (a row of V, `_integrate_all`): the converged unknowns v (5) of a nearby
+# return, dv/dd (5 x 3) there, the increment d (3) there, and whether the derivative is set
+V_DV, V_D, V_HAS_DV, N_V = 5, 20, 23, 24
 
 
 @_jit_noref
 def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     """Integrate the increment d from x.  Writes the end state xo (6,) and
-    T (6, nin) = d xo / d (d, x)[:nin].  vg (5,): a starting point of the return
-    (used where vg[0] > 0; on a plastic return it receives the converged unknowns, else
-    vg[0] = 0).  wr, wm, wz: work arrays (`_work`).  Returns a status code.
+    T (6, nin) = d xo / d (d, x)[:nin].  vg (N_V,): a starting point of the return
+    (used where vg[0] > 0; on a plastic return it receives the converged unknowns and, for
+    one substep, dv/dd; else vg[0] = 0).  wr, wm, wz: work arrays (`_work`).  Returns a status code.
     The derivatives: closed form (`_wedge_jacobian`, `_trial_tangent_closed`) where
     pp[ANALYTIC] and the surface is the open wedge (the Newton Jacobian; the tangent of one
     substep, nin = 3); complex step of the residual otherwise."""
@@ -665,6 +670,17 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     if vg[0] > 0.0:
         for i in range(5):
             v[i] = vg[i]
+        # first order about the nearby return: v + dv/dd (d - d_there), where that return
+        # left its derivative (one substep); kept only where it keeps f_n well positive
+        if vg[V_HAS_DV] != 0.0 and nin == 3:
+            for i in range(nu):
+                s = vg[i]
+                for k in range(3):
+                    s += vg[V_DV + 3 * i + k] * (d[k] - vg[V_D + k])
+                v[i] = s
+            if not v[0] > 0.5 * vg[0]:
+                for i in range(5):
+                    v[i] = vg[i]
     else:
         v[0] = fn_t if fn_t > 0.5 * x[0] else x[0]
         v[1], v[2], v[3] = x[3], x[4], x[5]
@@ -752,6 +768,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         xo[5] = x[5]
     for i in range(5):
         vg[i] = v[i]
+    vg[V_HAS_DV] = 0.0
     # algorithmic tangent by the implicit function theorem at the converged return:
     # d out/d in = d out/d in|_v - d out/d v J_v^-1 dE/d in|_v
     if not closed:
@@ -779,6 +796,13 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
                 xc[k - 3] = x[k - 3]
     if not _solve_small(J, B, nu, nin):
         return _SINGULAR
+    if nin == 3:  # B = dv/dd: the start of the next return near this one
+        for i in range(nu):
+            for k in range(3):
+                vg[V_DV + 3 * i + k] = B[i, k]
+        for k in range(3):
+            vg[V_D + k] = d[k]
+        vg[V_HAS_DV] = 1.0
     for i in range(6):
         for k in range(nin):
             s = Doi[i, k]
@@ -838,7 +862,7 @@ def _integrate_one(pp, x, dd_a, ab, ad, n_sub, vg, T, Tacc, Tn, xo, d, wr, wm, w
 @_jit
 def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status, V, n_split):
     """All contacts: integrate dd (N, 3) in `SUBSTEPS` equal parts, with the tangent
-    K (N, 3, 3) = d(f_n, f_r)/d(delta).  V (N, 5): starting points of the returns of a
+    K (N, 3, 3) = d(f_n, f_r)/d(delta).  V (N, N_V): starting points of the returns of a
     single substep, overwritten by the converged ones.  A contact whose return fails
     (a slip far beyond the elastic range, where the local Newton may not find the
     solution of one backward-Euler step) is integrated again from its committed state
@@ -916,7 +940,7 @@ def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> 
 class ContactInfo:
     n_plastic: int = 0
     substeps: int = 0
-    start: np.ndarray | None = None  # (N, 5) converged returns (row 0 <= 0: elastic)
+    start: np.ndarray | None = None  # (N, N_V) converged returns (column 0 <= 0: elastic), `_substep`
 
 
 _REASONS = {_SINGULAR: "singular local Jacobian in the contact return",
@@ -928,7 +952,7 @@ def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad:
     """Integrate the local displacement increments dd (N, 3) from the committed state
     (fn (N,), fr (N, 2), al (N, 2), fn0 (N,)).  Returns (fn, fr, al, fn0, K, info) with
     K (N, 3, 3) = d f_local / d delta_local, the exact algorithmic tangent.
-    ``start`` (N, 5), optional: the unknowns of the returns of a nearby increment, where
+    ``start`` (N, N_V), optional: the unknowns of the returns of a nearby increment, where
     the local Newton starts (rows with start[:, 0] <= 0 start from the elastic trial);
     info.start holds this call's converged returns for the next call.
     Raises ContactFailure naming the contact and the reason."""
@@ -938,7 +962,7 @@ def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad:
     o_fn, o_fr, o_al, o_f0 = np.empty(N), np.empty((N, 2)), np.empty((N, 2)), np.empty(N)
     K = np.empty((N, 3, 3))
     status = np.zeros(N, dtype=np.int64)
-    V = np.zeros((N, 5)) if start is None else np.array(start, dtype=float)
+    V = np.zeros((N, N_V)) if start is None else np.array(start, dtype=float)
     n_split = np.zeros(N, dtype=np.int64)
     bad = _integrate_all(pp, fn, np.ascontiguousarray(fr, dtype=float), np.ascontiguousarray(al, dtype=float),
                          np.ascontiguousarray(fn0, dtype=float), np.ascontiguousarray(dd, dtype=float),

@@ -21,7 +21,7 @@ import numpy as np
 
 # numba's on-disk cache of solve_fast holds its own copy of the contact kernel: the cache folder
 # is keyed by the sources of all compiled modules (_cache.py), so an edit of contact.py renews it
-from .contact import N_PACKED, _PLASTIC, _contact_work, _integrate_contacts, to_fixed_tuple
+from .contact import N_PACKED, N_V, _PLASTIC, _contact_work, _integrate_contacts, to_fixed_tuple
 from .homogenize import _condensed_step, _tangent
 
 OK, BORDERED_TANGENT, FALLBACK = 0, 1, -1
@@ -160,8 +160,8 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
     status = np.zeros(N, np.int64)
     a_status = np.zeros(N, np.int64)
     n_split = np.zeros(N, np.int64)
-    V = np.zeros((N, 5))
-    Vt = np.zeros((N, 5))
+    V = np.zeros((N, N_V))
+    Vt = np.zeros((N, N_V))
     R = np.zeros(nx)
     Rt = np.zeros(nx)
     dd = np.zeros((N, 3))
@@ -208,7 +208,7 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
     total_sub += best_sub
     merit = _merit(L, G, sigma, dd, dsig, de, a_fn, a_fr, cval, fscale, escale, mixed, M, Nm, b, rw, R)
     hist = np.zeros(max_iter + 2)
-    Vbest = np.zeros((N, 5))
+    Vbest = np.zeros((N, N_V))
     Rb = np.zeros(nx)
     Lc = o_Lc
     W = o_W
