@@ -110,6 +110,8 @@ class ContactParams:
     analytic: bool = True  # closed-form Jacobians where they exist (False: complex step throughout)
 
     def packed(self) -> np.ndarray:
+        """The parameters as the flat float vector of the compiled kernel (N_PACKED entries, with
+        the constants of the normal law precomputed)."""
         c = (1.0 - self.ne) * self.kn0 * self.f_ref ** (-self.ne)
         k_floor = self.kn0 * (self.f_floor / self.f_ref) ** self.ne
         return np.array([self.kn0, self.ne, self.krR, self.f_ref, self.f_floor, self.m, self.A_d,
@@ -938,6 +940,9 @@ def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> 
 # ------------------------------------------------------------------- the API
 @dataclass
 class ContactInfo:
+    """What one integration of all contacts reports: plastic contacts, the most substeps used,
+    and the converged returns that start the next integration nearby."""
+
     n_plastic: int = 0
     substeps: int = 0
     start: np.ndarray | None = None  # (N, N_V) converged returns (column 0 <= 0: elastic), `_substep`

@@ -42,6 +42,8 @@ class Coupling:
 
 
 def build_coupling(n: np.ndarray, Q: np.ndarray, wp: np.ndarray, Ainv: np.ndarray, l: float) -> Coupling:
+    """The localization and best-fit operators of directions n (N, 3) with frames Q, weights wp,
+    the inverse fabric tensor Ainv and the branch length l [mm]."""
     b = n @ Ainv.T  # b_a = A^-1 n_a
     N = n.shape[0]
     Lg = np.zeros((N, 3, 6))
@@ -72,6 +74,8 @@ def average_stress(cp: Coupling, NV: float, f_loc: np.ndarray) -> np.ndarray:
 
 @dataclass
 class SolveInfo:
+    """How an increment's Newton ended: converged, iterations, residual, substeps, plastic contacts."""
+
     converged: bool
     iterations: int
     residual: float
