@@ -14,7 +14,7 @@ import hashlib
 import json
 import math
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union, get_args, get_origin
+from typing import Annotated, Any, ClassVar, Literal, Union, get_args, get_origin
 
 import numpy as np
 import yaml
@@ -124,7 +124,31 @@ UNTIL_DESCRIPTION = ("the end condition: a mapping of one or more of eps_a, eps_
                      "ru, eps_a_da, cycles, liquefaction (the first met ends the step), e.g. {eps_a: 0.2}")
 
 
-class IsotropicStep(_Strict):
+class _Step(_Strict):
+    """What the checks of a config ask of every step kind (the driver's side is driver/steps.py).
+    Each kind overrides what differs from these defaults."""
+
+    cyclic: ClassVar[bool] = False  # load cycles (until.cycles, until.eps_a_da apply)
+
+    def drained(self) -> bool:
+        """Whether the step lets the pore fluid drain (no excess pore pressure)."""
+        return getattr(self, "drainage", "drained") == "drained"
+
+    def keeps_p(self) -> bool:
+        """Whether the step holds p constant (an until.p_kPa can never end it)."""
+        return False
+
+    def eps_a_sign(self) -> float | None:
+        """+1 / -1 where the step drives eps_a up / down at every increment; None otherwise."""
+        return None
+
+    def monotone_keys(self) -> tuple[str, ...]:
+        """Quantities that move with eps_a (sign eps_a_sign) from the start of the step, at least at
+        first: a target on the other side of the start cannot be reached from an initial state."""
+        return ()
+
+
+class IsotropicStep(_Step):
     """Isotropic compression or unloading to a mean effective stress p [kPa]."""
 
     kind: Literal["isotropic"]
@@ -132,7 +156,7 @@ class IsotropicStep(_Strict):
                          "unloading), range (0, 1e5]")
 
 
-class TriaxialStep(_Strict):
+class TriaxialStep(_Step):
     """Triaxial compression or extension, drained (sigma_r or p constant) or undrained (eps_v = 0)."""
 
     kind: Literal["triaxial"]
@@ -150,25 +174,61 @@ class TriaxialStep(_Strict):
                 "it keeps eps_v = 0 and the total lateral stress constant; allowed: omit 'lateral'")
         return self
 
+    def keeps_p(self) -> bool:
+        """Drained at constant p (lateral: p)."""
+        return self.drained() and self.lateral == "p"
 
-class TrueTriaxialStep(_Strict):
+    def eps_a_sign(self) -> float | None:
+        """+1 in compression, -1 in extension."""
+        return 1.0 if self.direction == "compression" else -1.0
+
+    def monotone_keys(self) -> tuple[str, ...]:
+        """Drained: eps_a, q, q/p, sigma_a (and p at constant sigma_r); undrained: eps_a alone."""
+        if not self.drained():
+            return ("eps_a",)
+        return ("eps_a", "q_kPa", "eta", "sigma_a_kPa") + (("p_kPa",) if self.lateral != "p" else ())
+
+
+class TrueTriaxialStep(_Step):
     """Axial loading at constant p and constant intermediate principal stress ratio b [-]."""
 
     kind: Literal["true_triaxial"]
     b: Num = Field(ge=0, le=1, description="intermediate principal stress ratio b = (s2 - s3)/(s1 - s3), range [0, 1]")
     until: Until = Field(description=UNTIL_DESCRIPTION)
 
+    def keeps_p(self) -> bool:
+        """Always: p is one of its restrictions."""
+        return True
 
-class OedometricStep(_Strict):
+    def eps_a_sign(self) -> float | None:
+        """+1: axial loading."""
+        return 1.0
+
+    def monotone_keys(self) -> tuple[str, ...]:
+        """eps_a, q, q/p, sigma_a (and p, which its own check already refuses as constant)."""
+        return ("eps_a", "q_kPa", "eta", "sigma_a_kPa", "p_kPa")
+
+
+class OedometricStep(_Step):
     """Axial loading or unloading with no lateral strain (K0 conditions)."""
 
     kind: Literal["oedometric"]
     direction: Literal["loading", "unloading"] = "loading"
     until: Until = Field(description=UNTIL_DESCRIPTION)
 
+    def eps_a_sign(self) -> float | None:
+        """+1 loading, -1 unloading."""
+        return 1.0 if self.direction == "loading" else -1.0
 
-class CyclicTriaxialStep(_Strict):
+    def monotone_keys(self) -> tuple[str, ...]:
+        """eps_a, eps_v, p and sigma_a all move with eps_a."""
+        return ("eps_a", "eps_v", "p_kPa", "sigma_a_kPa")
+
+
+class CyclicTriaxialStep(_Step):
     """Triaxial cycles between +-amplitude of q [kPa] (stress control) or of eps_a [-] (strain control)."""
+
+    cyclic: ClassVar[bool] = True
 
     kind: Literal["cyclic_triaxial"]
     drainage: Literal["drained", "undrained"] = "undrained"
@@ -191,7 +251,7 @@ class CyclicTriaxialStep(_Strict):
 _COMPONENTS = ("11", "22", "33", "23", "13", "12")
 
 
-class GeneralStep(_Strict):
+class GeneralStep(_Step):
     """Each Voigt component is prescribed either as a strain (eps_ij, total from
     the test start) or as a stress (sig_ij_kPa), ramped linearly."""
 
@@ -390,48 +450,25 @@ def _show(x) -> str:
 
 
 # ------------------------------------------------------- what a step can reach
-def _drained(step) -> bool:
-    return getattr(step, "drainage", "drained") == "drained"
-
-
 def until_not_applicable(step) -> dict[str, str]:
     """Keys of ``until`` that can never end this step -> why (the physics of the step kind)."""
     no: dict[str, str] = {}
-    if not isinstance(step, CyclicTriaxialStep):
+    if not step.cyclic:
         no["cycles"] = no["eps_a_da"] = f"a {step.kind} step has no load cycles (only cyclic_triaxial steps do)"
-    if _drained(step):
+    if step.drained():
         no["ru"] = "a drained step has no excess pore pressure (ru = u/sigma'_r0 needs drainage: undrained)"
         no["liquefaction"] = ("liquefaction is the loss of effective stress to pore pressure, which needs "
                               "drainage: undrained (a drained step that unloads ends with until.p_kPa)")
     else:
         no["eps_v"] = "an undrained step keeps eps_v = 0"
-    if isinstance(step, TrueTriaxialStep) or (isinstance(step, TriaxialStep) and _drained(step)
-                                              and step.lateral == "p"):
+    if step.keeps_p():
         no["p_kPa"] = f"the step keeps p constant ({'true_triaxial' if step.kind == 'true_triaxial' else 'lateral: p'})"
     return no
 
 
 def eps_a_sign(step) -> float | None:
     """+1 / -1 where the step drives eps_a up / down at every increment; None otherwise."""
-    if isinstance(step, TriaxialStep):
-        return 1.0 if step.direction == "compression" else -1.0
-    if isinstance(step, TrueTriaxialStep):
-        return 1.0
-    if isinstance(step, OedometricStep):
-        return 1.0 if step.direction == "loading" else -1.0
-    return None
-
-
-def _monotone_keys(step) -> tuple[str, ...]:
-    """Quantities that move with eps_a (sign eps_a_sign) from the start of the step, at least at first:
-    a target on the other side of the start cannot be reached from an initial state."""
-    if isinstance(step, OedometricStep):
-        return ("eps_a", "eps_v", "p_kPa", "sigma_a_kPa")
-    if isinstance(step, TrueTriaxialStep) or (isinstance(step, TriaxialStep) and _drained(step)):
-        return ("eps_a", "q_kPa", "eta", "sigma_a_kPa") + (("p_kPa",) if getattr(step, "lateral", None) != "p" else ())
-    if isinstance(step, TriaxialStep):
-        return ("eps_a",)
-    return ()
+    return step.eps_a_sign()
 
 
 _UNITS = {"eps_a": "", "eps_v": "", "q_kPa": " kPa", "p_kPa": " kPa", "eta": "", "sigma_a_kPa": " kPa"}
@@ -449,7 +486,7 @@ def wrong_side(step, start: dict, keys=None) -> list[tuple[str, str]]:
     way = {1.0: "increases", -1.0: "decreases"}[sgn]
     what = f"{step.kind}" + (f" {step.direction}" if hasattr(step, "direction") else "")
     what = ("an " if what[0] in "aeiou" else "a ") + what
-    for k in _monotone_keys(step) if keys is None else keys:
+    for k in step.monotone_keys() if keys is None else keys:
         tv, v0 = getattr(until, k, None), start.get(k)
         if tv is None or v0 is None or not math.isfinite(v0):
             continue
@@ -581,7 +618,7 @@ def _until_problems(s, sloc: tuple, start: dict | None, first: bool) -> list[tup
         for k, msg in wrong_side(s, start, None if first else ("eps_a",)):
             out.append((sloc + ("until", k), msg))
         sr = start.get("sigma_r")
-        if isinstance(s, TriaxialStep) and _drained(s) and s.direction == "extension" and first \
+        if isinstance(s, TriaxialStep) and s.drained() and s.direction == "extension" and first \
                 and s.lateral != "p" and sr is not None:
             if until.q_kPa is not None and until.q_kPa <= -sr:
                 out.append((sloc + ("until", "q_kPa"),
@@ -615,7 +652,7 @@ def _cyclic_problems(s: "CyclicTriaxialStep", sloc: tuple, start: dict | None,
                     f"{_show(s.amplitude_eps_a)} have a double amplitude of {_show(2 * s.amplitude_eps_a)};"
                     f" allowed: eps_a_da <= 2 amplitude_eps_a"))
     sr = start.get("sigma_r") if start is not None and first else None
-    if s.control == "stress" and _drained(s) and sr is not None:
+    if s.control == "stress" and s.drained() and sr is not None:
         if s.amplitude_q_kPa >= sr:
             out.append((sloc + ("amplitude_q_kPa",),
                         f"{_show(s.amplitude_q_kPa)} kPa can never be reached in extension with "

@@ -60,7 +60,7 @@ class Context:
 
 def is_undrained(step) -> bool:
     """True for a step that keeps the volume constant (undrained)."""
-    return getattr(step, "drainage", "drained") == "undrained"
+    return not step.drained()
 
 
 class _Drift:
