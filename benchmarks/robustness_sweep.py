@@ -130,6 +130,11 @@ def critical_void_ratio(par: dict):
     return lambda p: float(e_c(p, par["e_ref"], par["lambda"], par["xi"], par.get("p_ref_kPa", default("p_ref_kPa"))))
 
 
+def design_fabric(dname: str) -> dict:
+    """The inherent fabric of a design's sets: that of the Table 2 sand, none for Karlsruhe."""
+    return SANDS[dname].get("fabric", {}) if dname != "karlsruhe" else {}
+
+
 def run_set(job) -> list[dict]:
     """Every path of one set (in a worker process)."""
     from granlab.driver import run_test
@@ -171,7 +176,7 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
         for dname, i, par in design(n_sets, scale, seed):
             if (scale, dname, i) in done:
                 continue
-            fabric = SANDS[dname].get("fabric", {}) if dname != "karlsruhe" else {}
+            fabric = design_fabric(dname)
             jobs.append((scale, dname, i, par, fabric))
     # interleaved (design by design, scale by scale) so that a sweep stopped early is a fair sample
     counts: dict[tuple, int] = {}
@@ -268,9 +273,11 @@ def recheck_limit_points(results: Path) -> str:
     for r in stops:
         par = yaml.safe_load(r["params"])
         initial, steps = _paths(critical_void_ratio(par))[r["path"]]
+        fabric = design_fabric(r["design"])
         cells = []
         for _, num in RECHECK_NUMERICS:
-            cfg = C.config_from_dict({"sand": {"name": "recheck", "parameters": par}, "numerics": num,
+            cfg = C.config_from_dict({"sand": {"name": "recheck", "parameters": par}, "fabric": fabric,
+                                      "numerics": num,
                                       "tests": [{"name": r["path"], "initial": initial, "steps": steps}]})
             res = run_test(cfg, cfg.tests[0])
             cells.append(f"{res.status} at {100 * res.rows[-1]['eps_a']:.3f} %")
