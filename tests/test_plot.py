@@ -203,12 +203,18 @@ def test_cycles_to_liquefaction_names_the_criterion_met_first():
     assert P.cycles_to_liquefaction(N, 0.01 * N, ea) == (None, "")
 
 
-def test_cyclic_figures_mark_nl_and_set_the_measured_test_beside():
+def _cyclic_programme():
+    """A 12-cycle undrained stress-controlled test as granlab run writes it (its summary and
+    rows) and the measured SJT-01 cycles."""
     N, df = _sine_test(n_cycles=12.0)
     step = {"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress", "amplitude_q_kPa": 20.0}
     summary = {"config": {"title": "cyc", "tests": [{"name": "c", "steps": [step]}]},
                "tests": [{"name": "c", "status": "completed"}]}
-    meas = pd.read_csv(SJT01)
+    return N, df, summary, pd.read_csv(SJT01)
+
+
+def test_cyclic_figures_mark_nl_and_set_the_measured_test_beside():
+    N, df, summary, meas = _cyclic_programme()
     figs = P.programme_figures(summary, {"c": df}, {"c": meas})
     try:
         assert {"cyclic_ru_N", "cyclic_eps_da_N", "cyclic_q_p", "cyclic_q_eps_a", "cyclic_overview"} <= set(figs)
@@ -246,11 +252,7 @@ def test_cyclic_figures_mark_nl_and_set_the_measured_test_beside():
 def test_cyclic_figures_draw_a_measured_file_of_no_test():
     """granlab plot --experiments with a cyclic file that belongs to no test: its r_u at the
     end of each of its own cycles are markers in the r_u-N figure (r_u read at N = 1, 2, ...)."""
-    N, df = _sine_test(n_cycles=12.0)
-    step = {"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress", "amplitude_q_kPa": 20.0}
-    summary = {"config": {"title": "cyc", "tests": [{"name": "c", "steps": [step]}]},
-               "tests": [{"name": "c", "status": "completed"}]}
-    meas = pd.read_csv(SJT01)
+    N, df, summary, meas = _cyclic_programme()
     figs = P.programme_figures(summary, {"c": df}, {"SJT-01": meas})
     ax = figs["cyclic_ru_N"].axes[0]
     mk = [x for x in ax.get_lines() if x.get_label() == "SJT-01 (measured)"][0]
