@@ -3,6 +3,8 @@ import os
 # single-threaded BLAS, as granlab sets it when it is imported first (see granlab/__init__.py)
 for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
+# every call of an ahead-of-time kernel checked against its declared signature (granlab/micromech/_kernels.py)
+os.environ.setdefault("GRANLAB_KERNEL_CHECK", "1")
 
 import numpy as np
 import pytest

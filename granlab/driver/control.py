@@ -10,9 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
+from ..micromech import _kernels
 from ..micromech.homogenize import Control, IncrementFailure
 from ..errors import SimulationFailure
 
@@ -49,7 +49,7 @@ class ControlInfo:
     residual: float  # material equilibrium residual (max |R| / mean f_n)
 
 
-@nb.njit(cache=True, nogil=True)
+@_kernels.jit(export="optional(f8[::1])(f8[:, ::1], f8[::1], b1[::1])", cache=True, nogil=True)
 def _solve6(J: np.ndarray, rhs: np.ndarray, stress_rows: np.ndarray) -> np.ndarray:
     """Minimum-norm solution of the 6 x 6 system with the stress rows scaled by one common
     stiffness.  At a critical state the tangent has (near-)zero stiffness in some shear
@@ -81,7 +81,7 @@ def _solve6(J: np.ndarray, rhs: np.ndarray, stress_rows: np.ndarray) -> np.ndarr
 PIVOT_RATIO = 1e-7  # a 6 x 6 system whose smallest pivot is below this fraction of the largest is near-singular
 
 
-@nb.njit(cache=True, nogil=True)
+@_kernels.jit(cache=True, nogil=True)
 def _solve_pivoted(A, b):
     """x with A x = b by Gaussian elimination with partial pivoting (A, b overwritten), or None
     where the smallest pivot is below PIVOT_RATIO of the largest: near-singular, where the

@@ -45,20 +45,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
-from numba.np.unsafe.ndarray import to_fixed_tuple
+
+from . import _kernels
 
 from ..errors import SimulationFailure
 
+to_fixed_tuple = _kernels.numba_global("to_fixed_tuple")  # numba's, inside compiled code
+
 COMPLEX_STEP = 1e-30
 
-_jit = nb.njit(cache=True, nogil=True)
-_jit_inline = nb.njit(cache=True, nogil=True, inline="always")  # small helpers of the hot path
+_jit = _kernels.jit(cache=True, nogil=True)
+_jit_inline = _kernels.jit(cache=True, nogil=True, inline="always")  # small helpers of the hot path
 # the kernel's functions that allocate nothing and return no array: compiled without the
 # reference counting of their array arguments and views (numba's `_nrt` option), which
 # otherwise costs two atomic operations per array and call, a third of a contact return
-_jit_noref = nb.njit(cache=True, nogil=True, _nrt=False)
+_jit_noref = _kernels.jit(cache=True, nogil=True, _nrt=False)
 
 # layout of the packed parameter vector
 (KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HMODE, CAP, NCAP, RHOC, TOL, SUBSTEPS,

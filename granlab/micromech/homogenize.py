@@ -19,9 +19,9 @@ import warnings
 from dataclasses import dataclass
 from typing import NamedTuple
 
-import numba as nb
 import numpy as np
 
+from . import _kernels
 from .contact import ContactFailure, ContactParams, _solve_small, integrate_with_tangent
 from ..errors import SimulationFailure
 
@@ -102,7 +102,7 @@ K_COND_MAX = 1e10  # static condensation only where every contact tangent is thi
 S_RCOND_MIN = 1e-10  # and the condensed 6 x 6 compliance this well
 
 
-@nb.njit(cache=True, nogil=True)
+@_kernels.jit(cache=True, nogil=True)
 def _condense(K, L, G, Rc):
     """Static condensation of the contact unknowns: with K_a invertible,
     dd_a = K_a^-1 (L_a dsig - Rc_a), so the bordered system reduces to
@@ -150,7 +150,7 @@ def _condense(K, L, G, Rc):
     return True, Kinv, S, g
 
 
-@nb.njit(cache=True, nogil=True)
+@_kernels.jit(cache=True, nogil=True)
 def _condensed_step(K, L, G, R, M, Nm, mixed, W):
     """The Newton direction of the bordered (mixed) system by static condensation:
     solve [S, U - I; M, N] [dsig; deps] = [g - R_k; -R_r] (or S dsig = g - R_k under strain
@@ -212,7 +212,7 @@ def _condensed_step(K, L, G, R, M, Nm, mixed, W):
     return True, dx
 
 
-@nb.njit(cache=True, nogil=True)
+@_kernels.jit(cache=True, nogil=True)
 def _tangent(K, Lc, G, W, D, S):
     """D = S6^-1 (I - U), S = K^-1 (c L D + W (x) 1) (homogenize.solve_increment).
     Returns False where the condensation or the reduced compliance is ill-conditioned."""

@@ -16,8 +16,9 @@ Where the fast path does not apply, it says so and the caller runs the general s
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
+
+from . import _kernels
 
 # numba's on-disk cache of solve_fast holds its own copy of the contact kernel: the cache folder
 # is keyed by the sources of all compiled modules (_cache.py), so an edit of contact.py renews it
@@ -26,8 +27,8 @@ from .homogenize import _condensed_step, _tangent
 
 OK, BORDERED_TANGENT, FALLBACK = 0, 1, -1
 
-_jit = nb.njit(cache=True, nogil=True)
-_jit_noref = nb.njit(cache=True, nogil=True, _nrt=False)  # allocates nothing (contact._jit_noref)
+_jit = _kernels.jit(cache=True, nogil=True)
+_jit_noref = _kernels.jit(cache=True, nogil=True, _nrt=False)  # allocates nothing (contact._jit_noref)
 
 
 @_jit
@@ -104,7 +105,8 @@ def _average(n, Q, wp, cval, fn_o, fr_o, out, t):
         out[k] = 0.5 * (t[i, j] + t[j, i]) / cval
 
 
-@_jit_noref
+@_kernels.jit(export="void(f8[:, ::1], f8[:, ::1], f8[::1], f8[::1], f8[:, :, ::1], f8[:, ::1], f8, f8[:, :, ::1])",
+              cache=True, nogil=True, _nrt=False)
 def predictors(dd_last, S_last, deps_last, deps, Q, n, d50, out):
     """The three starting points of the material Newton, written into out (3, N, 3): linearised
     about the last increment, dd_last + S_last (deps - deps_last); the last increment scaled by
@@ -133,7 +135,18 @@ def predictors(dd_last, S_last, deps_last, deps, Q, n, d50, out):
             out[2, a, i] = Q[a, i, 0] * t0 + Q[a, i, 1] * t1 + Q[a, i, 2] * t2
 
 
-@_jit
+# solve_fast's signature in the ahead-of-time module (_kernels.py), the arguments as Material passes them
+_V1, _V2, _V3 = "f8[::1]", "f8[:, ::1]", "f8[:, :, ::1]"
+SOLVE_FAST_SIGNATURE = "i8(" + ", ".join([
+    _V1, _V3, _V3, _V2, _V3, _V1,            # pp, L, G, n, Q, wp
+    _V1, _V1, _V2, _V2, _V1,                 # sigma, fn, fr, al, fn0
+    _V3, _V1, "f8", "f8", "f8", "i8",        # cands, deps, ab, ad, tol, max_iter
+    "b1", _V2, _V2, _V1, _V1, _V1,           # mixed, M, Nm, b, rw, cm
+    _V1, _V2, _V1, _V1, _V2, _V2, _V1, _V3,  # o_dsig, o_dd, o_deps, o_fn, o_fr, o_al, o_f0, o_K
+    _V2, _V2, _V2, _V3, _V1]) + ")"          # o_D, o_S, o_W, o_Lc, stats
+
+
+@_kernels.jit(export=SOLVE_FAST_SIGNATURE, cache=True, nogil=True)
 def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, tol, max_iter,
                mixed, M, Nm, b, rw, cm, o_dsig, o_dd, o_deps, o_fn, o_fr, o_al, o_f0, o_K, o_D, o_S,
                o_W, o_Lc, stats):

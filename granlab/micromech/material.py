@@ -29,6 +29,7 @@ from .contact import HARDENING_SCALES, ContactParams
 from .critical_state import bounding_ratios, critical_void_ratio
 from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_coupling, macro_tangent,
                          solve_increment)
+from ._kernels import KernelSignatureError
 from .increment import BORDERED_TANGENT, FALLBACK, c_of, predictors, solve_fast
 from .state import State
 from .voigt import to_voigt
@@ -201,7 +202,8 @@ class Material:
         N = state.fn.size
         mixed = control is not None
         if mixed:
-            M, Nm, b = control.M * 1e3, control.N, control.b  # d_sigma in MPa here
+            # d_sigma in MPa here; C-ordered float arrays, as the compiled kernel takes them
+            M, Nm, b = control.M * 1e3, np.ascontiguousarray(control.N, float), np.ascontiguousarray(control.b, float)
             rw = self.numerics.equilibrium_tol / (control.tol * control.scale)
         else:
             M, Nm, b, rw = _EYE6, _EYE6, _ZERO6, _ZERO6
@@ -215,6 +217,8 @@ class Material:
                             state.al, state.fn0, dd0, deps, ab, ad, self.numerics.equilibrium_tol,
                             self.numerics.max_iterations, mixed, M, Nm, b, rw, cm, dsig, dd, deps_o, fn, fr,
                             al, f0, K, D, S, W, Lc, stats)
+        except KernelSignatureError:  # a call that breaks the kernel's declared signature (tests)
+            raise
         except Exception:  # noqa: BLE001 - a singular reduced system: the general solver decides
             return None
         if st == FALLBACK:

@@ -8,7 +8,8 @@ import numpy as np
 
 
 def _freeze(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, dtype=float, copy=True)
+    """A read-only C-ordered float copy (the compiled kernels take C-ordered arrays)."""
+    a = np.array(a, dtype=float, copy=True, order="C")
     a.setflags(write=False)
     return a
 
@@ -45,11 +46,12 @@ class State:
     @classmethod
     def adopt(cls, sigma, e, fn, fr, al, fn0, dd_last, deps_last, S_last) -> "State":
         """A State over float arrays that the caller hands over and no longer writes: they are made
-        read-only in place instead of copied (the material's own results, once per increment)."""
+        read-only in place instead of copied (the material's own results, once per increment);
+        an array of another dtype or not in C order is copied."""
         st = object.__new__(cls)
         d = st.__dict__
         for name, v in zip(_ARRAYS, (sigma, fn, fr, al, fn0, dd_last, deps_last, S_last)):
-            if v.dtype != np.float64:
+            if v.dtype != np.float64 or not v.flags.c_contiguous:
                 v = _freeze(v)
             v.setflags(write=False)
             d[name] = v
