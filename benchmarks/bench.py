@@ -7,7 +7,8 @@ Prints medians (and min/max) of wall time over repeats, measured in one run:
  (1) dense Hostun (e0 = 0.60, p0 = 100 kPa) drained triaxial to 20 % axial strain,
      37 directions, default numerics, in process;
  (2) the same with Bazant-Oh 21 and Lebedev-17 directions;
- (3) `granlab run configs/quickstart.yaml` as a whole process;
+ (3) `granlab run configs/quickstart.yaml` as a whole process (wall time), with the
+     ahead-of-time kernels (the default) and with GRANLAB_KERNELS=jit, alternating;
  (4) cost against the number of directions and against the number of increments
      (fixed increments), with the cost per (increment x direction), which is constant if
      the cost grows linearly, and each rule's cost per direction relative to bazant_oh_37;
@@ -22,6 +23,7 @@ increment solver in the same process, for the ratio.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
@@ -117,13 +119,18 @@ def main(argv=None):
     for rule in ("bazant_oh_21", "lebedev_17"):
         ts, _ = timed(cfg(rule), a.repeats)
         line(f"(2) same, {rule}", ts)
-    ts = []
-    for _ in range(a.repeats):
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "granlab.cli", "run", str(ROOT / "configs" / "quickstart.yaml"),
-                        "--out", str(ROOT / "outputs" / "bench_quickstart")], check=True, capture_output=True)
-        ts.append(time.perf_counter() - t0)
-    line("(3) granlab run configs/quickstart.yaml", ts)
+    whole = {"auto": [], "jit": []}  # the ahead-of-time kernels (default) and numba's JIT, alternating
+    for _ in range(max(a.repeats, 5)):
+        for mode, ts in whole.items():
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "granlab.cli", "run", str(ROOT / "configs" / "quickstart.yaml"),
+                            "--out", str(ROOT / "outputs" / "bench_quickstart")], check=True, capture_output=True,
+                           env=dict(os.environ, GRANLAB_KERNELS=mode))
+            ts.append(time.perf_counter() - t0)
+    CPU.clear()
+    line("(3) granlab run configs/quickstart.yaml", whole["auto"])
+    line("    the same, GRANLAB_KERNELS=jit (numba)", whole["jit"],
+         f"  ratio {statistics.median(whole['jit']) / statistics.median(whole['auto']):.2f}")
     end = 0.05 if a.quick else 0.20
     print(f"(4) cost, drained test to {end:.0%}, fixed increments (the same increments for every rule):")
     per_dir = {}
