@@ -36,6 +36,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +61,7 @@ class KernelSignatureError(GranlabError, TypeError):
 
 _registry: list["Kernel"] = []
 _state = {"mode": None, "aot": None, "jit": False}
+_lock = threading.RLock()  # one resolution and one JIT set-up per process, whatever the threads
 
 
 class Kernel:
@@ -77,16 +79,18 @@ class Kernel:
         return self._impl(*args)
 
     def _first_call(self, *args):
-        _resolve()
-        if self._impl == self._first_call:  # neither exported nor compiled yet: numba's JIT
-            _materialize_jit()
+        with _lock:
+            _resolve()
+            if self._impl == self._first_call:  # neither exported nor compiled yet: numba's JIT
+                _materialize_jit()
         return self._impl(*args)
 
     def __getattr__(self, name):
         # what numba's dispatcher offers (py_func, signatures, ...): from the JIT-compiled one
         if name.startswith("__") or name in ("_impl", "py_func", "options", "export"):
             raise AttributeError(name)
-        _materialize_jit()
+        with _lock:
+            _materialize_jit()
         return getattr(self.dispatcher, name)
 
     def __repr__(self) -> str:

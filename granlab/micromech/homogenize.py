@@ -302,6 +302,44 @@ def _direction(J: np.ndarray, rhs: np.ndarray, kind: str):
     return y * (c[:, None] if rhs.ndim == 2 else c)
 
 
+MIN_NORM_CONDENSE = 1e4  # contacts with cond_1(K_a) up to this are condensed out of the minimum-norm solve
+
+
+def _reduced_min_norm(J: np.ndarray, rhs: np.ndarray, K: np.ndarray):
+    """The minimum-norm direction of the bordered system J x = rhs with the well-conditioned
+    contacts condensed out: their unknowns (dd_a) follow uniquely from the border's by their
+    rows K_a dd_a + J_a,border y = rhs_a, and the least-squares problem is solved on the Schur
+    complement of the others (the contacts with cond_1(K_a) > MIN_NORM_CONDENSE, where the
+    split of the slip is undetermined, and the border: d sigma [, d eps]).  The norm that is
+    minimal is that of the reduced unknowns.  None where the full system should be solved
+    instead (no contact to condense, or most contacts ill-conditioned)."""
+    N = K.shape[0]
+    n3 = 3 * N
+    with np.errstate(all="ignore"):
+        cond = np.linalg.cond(K, 1)
+    regular = np.isfinite(cond) & (cond <= MIN_NORM_CONDENSE)
+    if regular.sum() < N // 2:
+        return None
+    rows = np.arange(n3).reshape(N, 3)
+    ir = rows[regular].ravel()
+    iy = np.concatenate([rows[~regular].ravel(), np.arange(n3, J.shape[0])])
+    Ainv = np.linalg.inv(K[regular])  # (n_r, 3, 3)
+    nr = Ainv.shape[0]
+    J_ry = J[np.ix_(ir, iy)].reshape(nr, 3, iy.size)
+    J_yr = J[np.ix_(iy, ir)]
+    AinvB = np.einsum("aij,ajm->aim", Ainv, J_ry).reshape(3 * nr, iy.size)
+    r_r = rhs[ir]
+    Ainv_r = np.einsum("aij,aj...->ai...", Ainv, r_r.reshape((nr, 3) + rhs.shape[1:])).reshape(r_r.shape)
+    S = J[np.ix_(iy, iy)] - J_yr @ AinvB
+    y = _direction(S, rhs[iy] - J_yr @ Ainv_r, "min-norm")
+    if y is None:
+        return None
+    x = np.empty_like(rhs)
+    x[iy] = y
+    x[ir] = Ainv_r - AinvB @ y
+    return x if np.all(np.isfinite(x)) else None
+
+
 @dataclass(frozen=True)
 class Control:
     """Mixed control solved with the increment: M_kPa d_sigma + N d_eps = b, with the
@@ -468,7 +506,10 @@ class _GeneralIncrement:
         along the minimum-norm one (line search on the merit)."""
         trial = None
         for kind in ("newton", "min-norm"):
-            dx = self.condensed_newton(x.contacts.K, x.R) if kind == "newton" else None
+            if kind == "newton":
+                dx = self.condensed_newton(x.contacts.K, x.R)
+            else:
+                dx = _reduced_min_norm(self.J, -x.R, x.contacts.K)
             if dx is None:
                 dx = _direction(self.J, -x.R, kind)
             if dx is None:
