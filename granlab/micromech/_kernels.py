@@ -81,8 +81,11 @@ class Kernel:
     def _first_call(self, *args):
         with _lock:
             _resolve()
-            if self._impl == self._first_call:  # neither exported nor compiled yet: numba's JIT
-                _materialize_jit()
+            if self._impl == self._first_call:  # declared after the resolution, or not exported
+                if _state["aot"] is not None and self.export is not None:
+                    self._impl = _bind(_state["aot"], self)
+                else:
+                    _materialize_jit()
         return self._impl(*args)
 
     def __getattr__(self, name):
@@ -159,11 +162,16 @@ def _resolve() -> None:
         _materialize_jit()
         return
     _state["aot"] = module
-    check = os.environ.get("GRANLAB_KERNEL_CHECK", "") not in ("", "0")
     for k in _registry:
         if k.export is not None:
-            fn = getattr(module, k.__name__)
-            k._impl = _checked(fn, k.export, k.__name__) if check else fn
+            k._impl = _bind(module, k)
+
+
+def _bind(module, k: "Kernel"):
+    """The module's function of kernel k (checked against its signature where
+    GRANLAB_KERNEL_CHECK is set)."""
+    fn = getattr(module, k.__name__)
+    return _checked(fn, k.export, k.__name__) if os.environ.get("GRANLAB_KERNEL_CHECK", "") not in ("", "0") else fn
 
 
 def _load(path: Path):
