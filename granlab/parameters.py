@@ -83,6 +83,10 @@ class SandParameters(_Strict):
         "kn_over_fn", description="h_eff [1/mm] of Eq. 5: kn_over_fn h k_n/f_n, none h, kr_over_fn h k_r/f_n, m_kr_over_fn "
         "h m k_r/f_n, per_d50 h/d50, chang_hicher h (k_r/f_n)|1 - alpha.s/alpha_b|/alpha_b, sanisand_b0 h (f_ref/f_n)^(1/2)/d50 "
         "(granlab choice; docs/model.md section 4.3)")
+    contractancy_limit: Literal["loading_denominator", "none"] = Field(
+        "loading_denominator", description="loading_denominator: Eq. 4's plastic compaction of a contact limited "
+        "where it would cancel the contact's elastic slip stiffness (a snap-back of its force-slip law; the limit "
+        "keeps a tenth of the loading denominator; granlab choice, docs/model_choices.md); none: Eq. 4 as it stands")
     dilatancy_form: Literal["e_over_ec", "paper"] = Field(
         "e_over_ec", description="alpha_c^d = alpha_c^c (e/e_c)^n_d (granlab choice) or (e_c/e)^n_d as printed ('paper')")
 

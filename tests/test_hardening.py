@@ -18,7 +18,7 @@ AB = 0.5  # alpha_b
 def _params(scale, h):
     # V = 1e5: exp(-V m) underflows to 0, so with A_d = 0 the plastic normal flow is exactly zero
     return ContactParams(kn0=KN0, ne=NE, krR=KRR, f_ref=FREF, f_floor=1e-4 * FREF, m=M, A_d=0.0, h=h,
-                         V=1e5, X=0.0, l=D50, hardening=HARDENING_SCALES[scale], cap=False, n_cap=20.0,
+                         V=1e5, X=0.0, l=D50, hardening=HARDENING_SCALES[scale], contractancy_limit=0.0, cap=False, n_cap=20.0,
                          rho_c=0.01, tol=1e-11, substeps=1)
 
 

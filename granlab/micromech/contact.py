@@ -64,7 +64,7 @@ _jit_noref = _kernels.jit(cache=True, nogil=True, _nrt=False)
 
 # layout of the packed parameter vector
 (KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HMODE, CAP, NCAP, RHOC, TOL, SUBSTEPS,
- MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC) = _LAYOUT = range(23)
+ MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC, FLOWLIM) = _LAYOUT = range(24)
 N_PACKED = len(_LAYOUT)  # the length of ContactParams.packed()
 HSCALED = HMODE  # the slot's former name (then a flag: 1 = k_n/f_n, 0 = per mm)
 # HMODE: the hardening scale h_eff of Eq. 5 as an integer code (docs/model.md section 4.3,
@@ -80,6 +80,8 @@ HARDENING_SCALES = {
 }
 # PHI_C, PHI_KFLOOR, PHI_FLOOR: constants of the normal law derived from the parameters
 # (c = (1 - n_e) k_n0 f_ref^-n_e, k_n(f_floor), phi(f_floor), c f_ref^n_e), computed once when packed
+# FLOWLIM: the contractancy limit (`_limited_flow`): the margin beta kept in the loading denominator, 0 = none
+CONTRACTANCY_LIMITS = {"loading_denominator": 0.1, "none": 0.0}
 # ANALYTIC: 1 = the open-wedge Jacobians and the elastic tangent in closed form (real arithmetic,
 # the default); 0 = every derivative by complex step of the residual (the reference path)
 # status codes of the compiled kernel
@@ -103,6 +105,7 @@ class ContactParams:
     X: float  # flow-rule constant
     l: float  # mm, branch length
     hardening: int  # the hardening scale, a code of HARDENING_SCALES (1: h_eff = h k_n / f_n)
+    contractancy_limit: float  # beta of `_limited_flow` (CONTRACTANCY_LIMITS), 0: Eq. 4 unlimited
     cap: bool
     n_cap: float  # cap shape exponent n
     rho_c: float  # cap hardening: df_n0 = f_n0 <ddelta_n^p> / (rho_c l)
@@ -120,7 +123,7 @@ class ContactParams:
                          self.h, self.V, self.X, self.l, float(int(self.hardening)), float(self.cap),
                          self.n_cap, self.rho_c, self.tol, float(max(1, int(self.substeps))),
                          float(self.max_iter), c, k_floor, self.f_floor ** (1.0 - self.ne) / c,
-                         c * self.f_ref ** self.ne, float(self.analytic)])
+                         c * self.f_ref ** self.ne, float(self.analytic), float(self.contractancy_limit)])
 
 
 class ContactFailure(SimulationFailure):
@@ -261,6 +264,30 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
     return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
 
 
+@_jit_inline
+def _limited_flow(pp, Rn, fn, kn, kr, a1, a2, q1, q2, r_ef, h1, h2):
+    """Eq. 4's plastic normal displacement per unit multiplier R_n, limited where it would make
+    the contact's loading denominator (`loading_denominator`)
+    Delta = k_r r_ef - (alpha.s + r_ef) k_n R_n + f_n s.h  (h = d alpha per unit multiplier)
+    smaller than beta (k_r r_ef + f_n s.h), beta = pp[FLOWLIM]: R_n <= (1 - beta)
+    (k_r r_ef + f_n s.h) / ((alpha.s + r_ef) k_n).  Past that bound the contact's plastic
+    compaction would cancel its elastic slip stiffness (snap-back), and no displacement-driven
+    return would exist.  Returns (R_n, whether the limit is active).  pp[FLOWLIM] = 0, the
+    yield cap (whose loading denominator is another) or a non-positive (alpha.s + r_ef): Eq. 4
+    as it stands."""
+    if pp[FLOWLIM] == 0.0 or pp[CAP] != 0.0:
+        return Rn, False
+    s1 = q1 / r_ef
+    s2 = q2 / r_ef
+    den = (a1 * s1 + a2 * s2 + r_ef) * kn
+    if not den.real > 0.0:
+        return Rn, False
+    rmax = (1.0 - pp[FLOWLIM]) * (kr * r_ef + fn * (s1 * h1 + s2 * h2)) / den
+    if Rn.real > rmax.real:
+        return rmax, True
+    return Rn, False
+
+
 @_jit
 def _cap_hardening(pp, f0, Rn):
     """d f_n0 per unit multiplier: f_n0 <R_n> / (rho_c l)."""
@@ -361,8 +388,9 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
         r_ef = (q1 * q1 + q2 * q2) ** 0.5
         fr1 = fn * a1 + z1
         fr2 = fn * a2 + z2
-    Rn = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
+    Rn = _limited_flow(pp, _normal_flow(pp, a1, a2, q1, q2, r_ef, ad), fn, kn, kr, a1, a2, q1, q2, r_ef,
+                       h1, h2)[0]
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     if pp[CAP] != 0.0:
         E[3] = (f0 - f0_a - lam * _cap_hardening(pp, f0, Rn)) / f0_a
@@ -482,17 +510,18 @@ def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
 
 # the quantities of one open-wedge evaluation that its derivatives reuse (`_wedge_eval`)
 (WK_FN, WK_A1, WK_A2, WK_KN, WK_DKN, WK_KR, WK_DKR, WK_W1, WK_W2, WK_Z1, WK_Z2, WK_RHO, WK_RHOS,
- WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE) = _WK = range(21)
+ WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE, WK_LIMITED) = _WK = range(22)
 N_WK = len(_WK)
 
 
 @_jit_inline
 def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rho, rho_s, rs, lam, q1, q2,
-                     Rn, h1, h2, scale_n):
+                     Rn, h1, h2, scale_n, limited):
     """The derivative of an open-wedge evaluation (its quantities given) along direction k:
     v_k = (f_n, alpha)_k for k < 3, d_(k-3) = (d_n, d_r1, d_r2)_(k-3) for k >= 3.
     Returns (dE0, dE1, dE2, d f_r1, d f_r2).  The hardening map, whatever its scale, by one
-    complex step of `_hardening` (r_ef = r_s fixed on the open wedge)."""
+    complex step of `_hardening` (r_ef = r_s fixed on the open wedge).  ``limited``: R_n is the
+    bound of `_limited_flow`, differentiated through k_r, f_n, alpha, s = q/r_s, h and k_n."""
     r_ef = rs
     h = COMPLEX_STEP
     dfn = 1.0 if k == 0 else 0.0
@@ -508,12 +537,20 @@ def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rh
     dlam = (drho - rs * dfn) / (kr * rs) - lam * dkr_k / kr
     dq1 = rs * (dz1 - z1 * drho / rho_s) / rho_s
     dq2 = rs * (dz2 - z2 * drho / rho_s) / rho_s
-    dRn = -pp[AD] * (da1 * q1 + a1 * dq1 + da2 * q2 + a2 * dq2)
     c1, c2 = _hardening(pp, complex(fn, h * dfn), complex(kn, h * (dkn * dfn)), complex(a1, h * da1),
                         complex(a2, h * da2), complex(q1, h * dq1), complex(q2, h * dq2),
                         complex(r_ef, 0.0), ab)
     dh1 = c1.imag / h
     dh2 = c2.imag / h
+    if limited:  # R_n = (1 - beta) num / den, num = k_r r + f_n s.h, den = (alpha.s + r) k_n, s = q/r
+        s1, s2, ds1, ds2 = q1 / r_ef, q2 / r_ef, dq1 / r_ef, dq2 / r_ef
+        num = kr * r_ef + fn * (s1 * h1 + s2 * h2)
+        dnum = dkr_k * r_ef + dfn * (s1 * h1 + s2 * h2) + fn * (ds1 * h1 + s1 * dh1 + ds2 * h2 + s2 * dh2)
+        den = (a1 * s1 + a2 * s2 + r_ef) * kn
+        dden = (da1 * s1 + a1 * ds1 + da2 * s2 + a2 * ds2) * kn + (a1 * s1 + a2 * s2 + r_ef) * dkn * dfn
+        dRn = (1.0 - pp[FLOWLIM]) * (dnum - num * dden / den) / den
+    else:
+        dRn = -pp[AD] * (da1 * q1 + a1 * dq1 + da2 * q2 + a2 * dq2)
     dE0 = (dfn / kn - dd0 + dlam * Rn + lam * dRn) * scale_n
     dE1 = da1 - dlam * h1 - lam * dh1
     dE2 = da2 - dlam * h2 - lam * dh2
@@ -536,8 +573,9 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     f0 = x[5]
     rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
     r_ef = rs
-    Rn = _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
+    Rn, limited = _limited_flow(pp, _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex), fn, kn, kr, a1, a2, q1,
+                                q2, r_ef, h1, h2)
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     out[0] = fn
     out[1] = fn * (a1 + q1)
@@ -555,7 +593,7 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     w2 = d[2] - expo * x[2] / fn_a
     for k in range(3):
         dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2,
-                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n)
+                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, limited)
         J[0, k] = dE0
         J[1, k] = dE1
         J[2, k] = dE2
@@ -569,6 +607,7 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2] = kr, dkr, w1, w2
     wk[WK_Z1], wk[WK_Z2], wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM] = z1, z2, rho, rho_s, rs, lam
     wk[WK_Q1], wk[WK_Q2], wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE] = q1, q2, Rn, h1, h2, scale_n
+    wk[WK_LIMITED] = 1.0 if limited else 0.0
 
 
 @_jit_noref
@@ -578,10 +617,10 @@ def _wedge_inputs(pp, wk, ab, B, Doi):
     fn, a1, a2, kn, dkn = wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN]
     kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
     rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
-    Rn, h1, h2, scale_n = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE]
+    Rn, h1, h2, scale_n, limited = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE], wk[WK_LIMITED] != 0.0
     for j in range(3):
         dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, j + 3, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1,
-                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n)
+                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, limited)
         B[0, j] = -dE0
         B[1, j] = -dE1
         B[2, j] = -dE2
@@ -918,8 +957,8 @@ def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> 
     multiplier, dF = 0 gives L = (s.k_r d_r - (alpha.s + m) k_n d_n) / Delta with
     Delta = k_r m - (alpha.s + m) k_n R_n + f_n s.(d alpha / dL).  Delta <= 0 is a contact whose
     plastic compaction and hardening cancel its elastic stiffness: its force-slip law turns back
-    (snap-back), and displacement control cannot continue it.  None for the cap or a state
-    off the surface."""
+    (snap-back), and displacement control cannot continue it (with the contractancy limit,
+    `_limited_flow`, R_n is the limited one).  None for the cap or a state off the surface."""
     if pp[CAP] != 0.0 or not x[0] > pp[FFLOOR]:
         return None
     fn = x[0]
@@ -933,8 +972,9 @@ def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> 
     kn = _normal_law(pp, fn)[1]
     kr = pp[KRR] * kn
     q = m * s
-    Rn = _normal_flow(pp, a[0], a[1], q[0], q[1], m, ad)
     h1, h2 = _hardening(pp, fn, kn, a[0], a[1], q[0], q[1], m, ab)
+    Rn = _limited_flow(pp, _normal_flow(pp, a[0], a[1], q[0], q[1], m, ad), fn, kn, kr, a[0], a[1], q[0], q[1],
+                       m, h1, h2)[0]
     delta = kr * m - (a[0] * s[0] + a[1] * s[1] + m) * kn * Rn + fn * (s[0] * h1 + s[1] * h2)
     return float(delta / (kr * m))
 

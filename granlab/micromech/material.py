@@ -25,7 +25,7 @@ from pydantic import ValidationError
 from ..parameters import Fabric, SandParameters
 from . import directions as dirs
 from . import fabric as fab
-from .contact import HARDENING_SCALES, ContactParams
+from .contact import CONTRACTANCY_LIMITS, HARDENING_SCALES, ContactParams
 from .critical_state import bounding_ratios, critical_void_ratio
 from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_coupling, macro_tangent,
                          solve_increment)
@@ -71,6 +71,7 @@ def contact_params(sp: SandParameters, numerics: Numerics) -> ContactParams:
     return ContactParams(
         kn0=sp.kn0_N_per_mm, ne=sp.ne, krR=sp.krR, f_ref=f_ref, f_floor=FLOOR_RATIO * f_ref, m=sp.m,
         A_d=sp.A_d, h=sp.h, V=sp.V, X=sp.X, l=sp.d50_mm, hardening=HARDENING_SCALES[sp.hardening_scale],
+        contractancy_limit=CONTRACTANCY_LIMITS[sp.contractancy_limit],
         cap=sp.cap.enabled, n_cap=sp.cap.n, rho_c=sp.cap.rho_c, tol=numerics.contact_tol,
         substeps=numerics.contact_substeps)
 
