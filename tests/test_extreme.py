@@ -104,20 +104,23 @@ def test_fixed_one_percent_increments_stay_finite_and_drained():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", ["kn0_x0.001", "kn0_x1000", "p0_1kPa", "e0_1.1"])
+@pytest.mark.parametrize("case", ["kn0_x0.001", "kn0_x1000", "p0_1kPa", "e0_1.1", "e0_1.1_unlimited"])
 def test_failures_are_typed_and_located(case):
-    """Cases at the edge of the solver, each with its measured outcome: the first three
-    complete with the drained invariants; e0 = 1.1 stops at 0.19 % strain (a contact return
-    that does not converge, also in 16 substeps) with the step, strain, state and reason of its
-    last finite row.  A solver change that alters an outcome fails here: move the case then."""
+    """Cases at the edge of the solver, each with its measured outcome: the first four
+    complete with the drained invariants; e0 = 1.1 with Eq. 4's compaction unlimited
+    (contractancy_limit: none) stops at 0.19 % strain (a contact return that does not converge,
+    also in 16 substeps) with the step, strain, state and reason of its last finite row.  With
+    the contractancy limit (the default) the same test completes.  A solver change that alters
+    an outcome fails here: move the case then."""
+    # e0 = 1.1, far looser than critical: contacts lose their normal force to plastic
+    # contraction, where a return without the limit may have no solution; 3 cut-backs bound its cost
+    loose = dict(initial={"p_kPa": 100, "e0": 1.1}, numerics={"max_cutbacks": 3})
     kw = {"kn0_x0.001": dict(kn0_N_per_mm=0.417), "kn0_x1000": dict(kn0_N_per_mm=417000.0),
-          "p0_1kPa": dict(initial={"p_kPa": 1, "e0": 0.6}),
-          # e0 = 1.1, far looser than critical: contacts lose their normal force to plastic
-          # contraction, where a return may have no solution; 3 cut-backs bound its cost
-          "e0_1.1": dict(initial={"p_kPa": 100, "e0": 1.1}, numerics={"max_cutbacks": 3})}[case]
+          "p0_1kPa": dict(initial={"p_kPa": 1, "e0": 0.6}), "e0_1.1": loose,
+          "e0_1.1_unlimited": dict(loose, contractancy_limit="none")}[case]
     res = run(**{"numerics": {}, **kw})
     p0 = (kw.get("initial") or {"p_kPa": 100})["p_kPa"]
-    if case == "e0_1.1":
+    if case == "e0_1.1_unlimited":
         stopped_where_it_says(res, p0)
     else:
         assert res.status == "completed", res.reason
