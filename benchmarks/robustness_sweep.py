@@ -48,7 +48,8 @@ CLIP = {"phi_c_deg": (15.0, 45.0), "ne": (0.0, 0.95), "krR": (0.05, 100.0), "e_r
 # none (per mm of slip) those of the per-slip calibration run
 H_BOUNDS = {"kn_over_fn": (0.005, 50.0), "none": (20.0, 1e4),
             # the kn_over_fn bounds mapped by the constant factor of the scale at k_rR = 0.26, m = 0.01
-            "kr_over_fn": (0.02, 200.0), "m_kr_over_fn": (2.0, 2e4), "chang_hicher": (0.02, 200.0),
+            # (m_kr_over_fn's upper bound, 1.9e4 so mapped, held at the schema's h <= 1e4)
+            "kr_over_fn": (0.02, 200.0), "m_kr_over_fn": (2.0, 1e4), "chang_hicher": (0.02, 200.0),
             # per grain diameter of slip: the per-mm bounds times d50 = 0.14 mm
             "per_d50": (2.8, 1400.0),
             # per grain diameter at f_n = f_ref: the bounds of the hardening study's calibration of this scale

@@ -146,3 +146,13 @@ def test_the_sweep_covers_every_hardening_scale():
     from granlab.micromech.contact import HARDENING_SCALES
 
     assert set(_sweep_module().H_BOUNDS) == set(HARDENING_SCALES)
+
+
+def test_the_sweep_draws_h_inside_the_schema():
+    """Every scale's h bounds lie inside the sand schema's range for h, so that no set of the
+    design is refused at load (m_kr_over_fn's mapped upper bound, 1.9e4, once was)."""
+    from granlab.parameters import SandParameters, field_range
+
+    lo, lo_incl, hi, hi_incl = field_range(SandParameters.model_fields["h"])
+    for scale, (h_lo, h_hi) in _sweep_module().H_BOUNDS.items():
+        assert (h_lo >= lo if lo_incl else h_lo > lo) and (h_hi <= hi if hi_incl else h_hi < hi), scale
