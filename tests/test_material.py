@@ -15,7 +15,9 @@ def test_constraints_hold_at_every_increment(nv_update):
     """Along a plastic drained path, at every converged increment:
     (i) every contact force equals the statically localized stress, with N/V at the end of
     the increment (implicit, the default) or at its start (lagged),
-    (ii) the contact displacements average to the imposed strain."""
+    (ii) the contact displacements average to the imposed strain,
+    (iii) every contact lies on or inside its yield surface |f_r - f_n alpha| <= m f_n (the open
+    wedge), and some lie on it."""
     from granlab.micromech.material import Numerics
     hostun = Material.from_params(numerics=Numerics(nv_update=nv_update), **HOSTUN)
     out, states = drained_triaxial(hostun, 100.0, 0.6, 1e-3, 12, record_states=True)
@@ -29,6 +31,9 @@ def test_constraints_hold_at_every_increment(nv_update):
         assert np.max(np.abs(f - f_loc)) <= 2e-9 * np.mean(prev.fn)
         eps = np.einsum("aij,aj->i", cp.G, st.dd_last)
         assert np.allclose(eps, st.deps_last, rtol=0, atol=1e-13)
+        F = np.hypot(*(st.fr - st.fn[:, None] * st.al).T) / (hostun.params.m * st.fn)
+        assert np.all(F <= 1.0 + 1e-9)
+    assert np.any(np.isclose(F, 1.0, rtol=0, atol=1e-9))  # plastic contacts on the surface
     assert out[-1, 2] > 100.0  # it did shear
     assert abs(states[-1].e - states[0].e) > 1e-4  # and N/V changed along the path
 
