@@ -95,6 +95,38 @@ class IncrementFailure(SimulationFailure):
         self.final = final
 
 
+ON_SURFACE = 1e-6  # a contact is on its yield surface where |f_r - f_n alpha| >= (1 - this) m f_n
+
+
+def softening_contacts(m: float, fn, fr, al, ab: float):
+    """The contacts of a state that are on their yield surface (the open wedge
+    |f_r - f_n alpha| = m f_n) with their back-ratio past the bound, alpha.s > alpha^b
+    (s = unit(f_r - f_n alpha)): their hardening h_eff (alpha^b s - alpha) then lowers the force
+    ratio as they slip, they soften, and their plastic tangent has a negative determinant (its
+    elastic one a positive).  Returns (indices, alpha.s / alpha^b of each)."""
+    q = fr - fn[:, None] * al
+    r = np.sqrt(np.einsum("ai,ai->a", q, q))
+    on = r >= (1.0 - ON_SURFACE) * m * fn
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.einsum("ai,ai->a", al, q) / (r * ab)
+    idx = np.flatnonzero(on & (ratio > 1.0))
+    return idx, ratio[idx]
+
+
+def fold_note(m: float, fn, fr, al, ab: float) -> str:
+    """Where a Newton stalls from a state with softening contacts (`softening_contacts`): the
+    explanation appended to its failure.  The static localization loads every contact by the
+    stress; a softening contact whose force the stress still raises has no continuation, and the
+    contacts' equilibrium folds (the least-squares residual of the increment then shrinks only in
+    proportion to the increment: docs/robustness.md, "Folds of the contacts' equilibrium")."""
+    idx, ratio = softening_contacts(m, fn, fr, al, ab)
+    if idx.size == 0:
+        return ""
+    return (f"; {idx.size} contacts on their yield surface are past their bound (alpha.s/alpha^b up to "
+            f"{float(np.max(ratio)):.4g} > 1) and soften while the stress loads them: a fold of the contacts' "
+            f"equilibrium, which has no continuous solution here (a model limit of this parameter set)")
+
+
 STALL_ACCEPT = 1e3  # an equilibrium Newton with no descent left within this factor of its tolerance has converged
 K_COND_MAX = 1e10  # static condensation only where every contact tangent is this well conditioned (1-norm;
 # K^-1 then keeps about 6 digits, enough for a Newton direction whose residual is checked, and
@@ -450,6 +482,12 @@ class _GeneralIncrement:
         merit = max(merit, float(np.max(np.abs(Rr) * self.rw)))
         return np.concatenate([Rc.ravel(), Rk, Rr]), merit
 
+    def _fold_note(self) -> str:
+        """`fold_note` of the committed state."""
+        fn, fr, al, _ = self.state0
+        return fold_note(self.cparams.m, np.asarray(fn, float), np.asarray(fr, float), np.asarray(al, float),
+                         float(self.ab))
+
     def failure(self, it: int, x: _Iterate, reason: str, final: bool = False) -> IncrementFailure:
         """The IncrementFailure of this increment at iterate x."""
         info = SolveInfo(False, it, x.merit, self.total_sub, x.contacts.info.n_plastic, reason)
@@ -559,7 +597,8 @@ class _GeneralIncrement:
             # neutral contact) is better cut back by the driver than iterated on
             stalled = it >= STALL_AFTER and x.merit > 0.5 * hist[-6]
             if it >= max_iter or stalled:
-                raise self.failure(it, x, f"no convergence in {it} iterations (residual {x.merit:.2e})")
+                raise self.failure(it, x, f"no convergence in {it} iterations (residual {x.merit:.2e})"
+                                   + self._fold_note())
             it += 1
             trial = self.search(x)
             if trial is None or not trial.merit < x.merit:
@@ -570,7 +609,8 @@ class _GeneralIncrement:
                     break
                 raise self.failure(it, x, f"contact law failed along the Newton direction: {self.reason}"
                                    if trial is None else f"no descent along the Newton or minimum-norm "
-                                   f"direction (residual {x.merit:.2e})", final=trial is None and self.final)
+                                   f"direction (residual {x.merit:.2e})" + self._fold_note(),
+                                   final=trial is None and self.final)
             x = trial
             self.warm = x.contacts.info.start
             _LOG.debug("newton %d merit %.3e step %g %s plastic %d", it, x.merit, x.step, x.kind,
