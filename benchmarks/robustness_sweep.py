@@ -206,12 +206,12 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
     return rows
 
 
-MODEL_LIMITS = ("limit point of its force-slip law", "coordination number")
+MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a fold of the contacts' equilibrium")
 
 
 def model_limit(reason: str) -> bool:
     """A stop the model itself causes (a contact past the limit point of its force-slip law,
-    the coordination number at zero), not the solver."""
+    the coordination number at zero, a fold of the contacts' equilibrium), not the solver."""
     return any(k in reason for k in MODEL_LIMITS)
 
 

@@ -76,6 +76,8 @@ def reason_class(reason: str) -> str:
     r = re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", "#", r)
     r = re.sub(r" \(direction #, f_n = # N, also in # substeps\)", "", r)
     r = re.sub(r"; the contact is at a limit point.*", ": a contact at the limit point of its force-slip law", r)
+    r = re.sub(r"; # contacts on their yield surface are past their bound .*? parameter set\)",
+               ": a fold of the contacts' equilibrium", r)
     return r[:140]
 
 
