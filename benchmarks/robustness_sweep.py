@@ -139,14 +139,14 @@ def design_fabric(dname: str) -> dict:
 def run_set(job) -> list[dict]:
     """Every path of one set (in a worker process)."""
     from granlab.driver import run_test
-    scale, dname, i, par, fabric = job
+    scale, dname, i, par, fabric, numerics = job
     sand = {"name": f"{dname}-{i}", "source": "robustness sweep", "parameters": par}
     rows = []
     for pname, (initial, steps) in _paths(critical_void_ratio(par)).items():
         t0 = time.perf_counter()
         row = dict(scale=scale, design=dname, set=i, path=pname, params=yaml.safe_dump(par, width=1e9).strip())
         try:
-            cfg = C.config_from_dict({"sand": sand, "fabric": fabric,
+            cfg = C.config_from_dict({"sand": sand, "fabric": fabric, "numerics": dict(numerics),
                                       "tests": [{"name": pname, "initial": initial, "steps": steps}]})
             res = run_test(cfg, cfg.tests[0])
             nan = int(np.count_nonzero(~np.isfinite(res.data.drop(columns=["b"], errors="ignore").to_numpy(float))))
@@ -162,7 +162,8 @@ def run_set(job) -> list[dict]:
     return rows
 
 
-def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, log=print) -> list[dict]:
+def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, log=print,
+          numerics: dict | None = None) -> list[dict]:
     out.mkdir(parents=True, exist_ok=True)
     path = out / "results.csv"
     done: set[tuple] = set()
@@ -178,7 +179,7 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
             if (scale, dname, i) in done:
                 continue
             fabric = design_fabric(dname)
-            jobs.append((scale, dname, i, par, fabric))
+            jobs.append((scale, dname, i, par, fabric, numerics or {}))
     # interleaved (design by design, scale by scale) so that a sweep stopped early is a fair sample
     counts: dict[tuple, int] = {}
     for j in jobs:
@@ -206,12 +207,14 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
     return rows
 
 
-MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a fold of the contacts' equilibrium")
+MODEL_LIMITS = ("limit point of its force-slip law", "coordination number")
 
 
 def model_limit(reason: str) -> bool:
     """A stop the model itself causes (a contact past the limit point of its force-slip law,
-    the coordination number at zero, a fold of the contacts' equilibrium), not the solver."""
+    the coordination number at zero), not the solver.  A fold of the contacts' equilibrium
+    counts as the solver's: with the ratios alpha^b, alpha^d lagged it is partly the
+    formulation's (docs/robustness.md)."""
     return any(k in reason for k in MODEL_LIMITS)
 
 
@@ -294,6 +297,8 @@ def main(argv=None):
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--out", type=Path, default=ROOT / "outputs" / "robustness")
     ap.add_argument("--report", type=Path, default=None, help="also write the report here")
+    ap.add_argument("--implicit-bounds", action="store_true",
+                    help="numerics.bounds_update: implicit (the bounding and dilatancy ratios at the end of each increment)")
     ap.add_argument("--recheck-limit-points", type=Path, default=None, metavar="RESULTS_CSV",
                     help="rerun the model-limit stops of a results.csv at smaller increments and print the table")
     a = ap.parse_args(argv)
@@ -301,7 +306,8 @@ def main(argv=None):
         print(recheck_limit_points(a.recheck_limit_points))
         return
     cmd = "python benchmarks/robustness_sweep.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    rows = sweep(a.sets, a.scales, a.seed, a.workers, a.out)
+    rows = sweep(a.sets, a.scales, a.seed, a.workers, a.out,
+                 numerics={"bounds_update": "implicit"} if a.implicit_bounds else None)
     text = report(rows, cmd.strip())
     (a.out / "report.md").write_text(text)
     if a.report:

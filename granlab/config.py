@@ -66,6 +66,9 @@ class NumericsConfig(_Strict):
         _SOLVER.nv_update, description="contacts per volume N/V within an increment: at its end, solved with it "
         "(implicit), or at its start (lagged: the committed forces then meet the next increment out of balance "
         "by the change of N/V)")
+    bounds_update: Literal["lagged", "implicit"] = Field(
+        _SOLVER.bounds_update, description="bounding and dilatancy ratios alpha^b, alpha^d within an increment: "
+        "at its start (lagged) or at its end, solved with it (implicit: 2-3 times the cost of an increment)")
     max_cutbacks: Int = Field(12, ge=0, le=40, description="halvings of an increment before giving up, range [0, 40]")
     max_increments: Int = Field(5_000, ge=1, le=INCREMENTS_MAX, description="the budget of each step: increments "
                                 "before it stops INCOMPLETE, range [1, 100000] (1-4 ms each)")

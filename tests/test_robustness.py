@@ -96,7 +96,7 @@ def test_small_sweep_never_crashes_or_gives_nan():
     rs = _sweep_module()
     jobs = [j for j in rs.design(64, "kn_over_fn", 2026) if j[0] == "karlsruhe"]
     assert len(jobs) == 32
-    rows = [r for dname, i, par in jobs for r in rs.run_set(("kn_over_fn", dname, i, par, {}))]
+    rows = [r for dname, i, par in jobs for r in rs.run_set(("kn_over_fn", dname, i, par, {}, {}))]
     assert len(rows) == 32 * len(rs._paths(lambda p: 1.0))
     assert sum(int(r["nan"]) for r in rows) == 0
     assert not [r for r in rows if r["status"] in ("crashed", "refused")]

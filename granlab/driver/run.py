@@ -76,7 +76,7 @@ def reason_class(reason: str) -> str:
     r = re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", "#", r)
     r = re.sub(r" \(direction #, f_n = # N, also in # substeps\)", "", r)
     r = re.sub(r"; the contact is at a limit point.*", ": a contact at the limit point of its force-slip law", r)
-    r = re.sub(r"; # contacts on their yield surface are past their bound .*? parameter set\)",
+    r = re.sub(r"; # contacts on their yield surface are past their bound .*?may avoid it\)",
                ": a fold of the contacts' equilibrium", r)
     return r[:140]
 
@@ -135,7 +135,8 @@ def build_material(cfg: C.Config, test: C.TestConfig) -> Material:
     """The material of a test: the config's sand parameters and effective fabric at the test's omega."""
     num = cfg.numerics
     numerics = Numerics(rule=num.rule, contact_tol=num.contact_tol, contact_substeps=num.contact_substeps,
-                        equilibrium_tol=num.equilibrium_tol, nv_update=num.nv_update)
+                        equilibrium_tol=num.equilibrium_tol, nv_update=num.nv_update,
+                        bounds_update=num.bounds_update)
     return Material.from_sand(cfg.sand.parameters, cfg.effective_fabric, test.omega_deg, numerics)
 
 

@@ -124,7 +124,8 @@ def fold_note(m: float, fn, fr, al, ab: float) -> str:
         return ""
     return (f"; {idx.size} contacts on their yield surface are past their bound (alpha.s/alpha^b up to "
             f"{float(np.max(ratio)):.4g} > 1) and soften while the stress loads them: a fold of the contacts' "
-            f"equilibrium, which has no continuous solution here (a model limit of this parameter set)")
+            f"equilibrium, which has no continuous solution here (where the ratios alpha^b, alpha^d lag behind "
+            f"the increment, numerics.bounds_update: implicit may avoid it)")
 
 
 STALL_ACCEPT = 1e3  # an equilibrium Newton with no descent left within this factor of its tolerance has converged

@@ -38,6 +38,9 @@ from ..errors import GranlabError
 KPA = 1e-3  # MPa per kPa
 FLOOR_RATIO = 1e-4  # f_floor / f_ref: below f_floor the normal law is linear (contact.py)
 _EYE6, _ZERO6 = np.eye(6), np.zeros(6)
+BOUNDS_TOL = 1e-10  # implicit bounds: (alpha^b, alpha^d) equal their end values to this relative tolerance
+BOUNDS_PER_RESIDUAL = 10.0  # ... or to this many times the equilibrium residual of the increment
+BOUNDS_MAX_ITER = 12
 
 
 class MaterialError(GranlabError, ValueError):
@@ -57,6 +60,9 @@ class Numerics:
     # increment) or at its start ("lagged": the forces of the committed state then meet the
     # next increment out of balance by the change of N/V)
     nv_update: str = "implicit"
+    # the bounding and dilatancy ratios alpha^b, alpha^d of an increment: at its start ("lagged"),
+    # or at its end ("implicit", solved with it by a Broyden iteration on the two numbers)
+    bounds_update: str = "lagged"
     compiled: bool = True  # the compiled increment where it applies (False: always the general solver)
 
 
@@ -232,6 +238,61 @@ class Material:
         info = SolveInfo(True, int(stats[0]), float(stats[1]), int(stats[2]), int(stats[3]))
         return dsig, dd, (fn, fr, al, f0), D, S, info, deps_o
 
+    def _solve(self, state: State, cm, deps, dd0, ab: float, ad: float, control: Control | None):
+        """One increment at the bounding and dilatancy ratios (ab, ad): the compiled solver where
+        it applies, else the general one (and its located failures)."""
+        out = self._solve_fast(state, cm, deps, dd0, ab, ad, control) if self.numerics.compiled else None
+        if out is None:
+            out = solve_increment(self.coupling, self.contact, lambda ev: c_of(cm, ev), state.sigma,
+                                  state.fn, state.fr, state.al, state.fn0, deps, list(dd0), ab, ad,
+                                  self.numerics.equilibrium_tol, self.numerics.max_iterations, control,
+                                  pp=self.packed)
+        return out
+
+    def _end_bounds(self, e: float, state: State, out) -> np.ndarray:
+        """(alpha^b, alpha^d) at the end of the solved increment ``out``."""
+        dsig, deps = out[0], out[6]
+        e_end = e - (1.0 + e) * float(deps[0] + deps[1] + deps[2])
+        sg = state.sigma + dsig
+        return np.array(self.bounds(e_end, float(sg[0] + sg[1] + sg[2]) / 3.0 / KPA))
+
+    @staticmethod
+    def _bounds_settled(r, y, out) -> bool:
+        """The ratios equal their end values to BOUNDS_TOL, or to what the increment's own
+        residual resolves (a Newton accepted at its stall resolves no better)."""
+        return bool(np.all(np.abs(r) <= max(BOUNDS_TOL, BOUNDS_PER_RESIDUAL * out[5].residual) * np.abs(y)))
+
+    def _solve_implicit_bounds(self, state: State, cm, deps, dd0, ab: float, ad: float,
+                               control: Control | None):
+        """The increment with (alpha^b, alpha^d) at its end: y = (ab, ad) solves
+        y = bounds(e_end(y), p_end(y)), by Broyden's method on r(y) = bounds(end(y)) - y from the
+        lagged ratios (its Jacobian started at -I: the first step is the fixed-point one), each
+        evaluation one increment warm-started from the last."""
+        y = np.array([ab, ad])
+        out = self._solve(state, cm, deps, dd0, y[0], y[1], control)
+        r = self._end_bounds(state.e, state, out) - y
+        B = -np.eye(2)
+        for _ in range(BOUNDS_MAX_ITER):
+            if self._bounds_settled(r, y, out):
+                return out
+            step = -np.linalg.solve(B, r)
+            y_new = y + step
+            if not np.all(y_new > 0.0):
+                break
+            dd0 = dd0.copy()
+            dd0[0] = out[1]  # the last solution starts the next
+            out = self._solve(state, cm, deps, dd0, y_new[0], y_new[1], control)
+            r_new = self._end_bounds(state.e, state, out) - y_new
+            dr = r_new - r
+            B += np.outer(dr - B @ step, step) / float(step @ step)
+            y, r = y_new, r_new
+        if self._bounds_settled(r, y, out):
+            return out
+        raise IncrementFailure(
+            f"the bounding and dilatancy ratios of the increment do not settle (alpha^b = {y[0]:.6g}, "
+            f"alpha^d = {y[1]:.6g}, off their end values by {np.max(np.abs(r) / np.abs(y)):.2e} after "
+            f"{BOUNDS_MAX_ITER} iterations)", out[5])
+
     def _advance(self, state: State, deps: np.ndarray, control: Control | None):
         e = state.e
         sg = state.sigma
@@ -244,13 +305,11 @@ class Material:
         dd0 = np.empty((3, N, 3))  # the compiled increment takes them stacked; the general solver, each
         predictors(state.dd_last, state.S_last, state.deps_last, deps, self.coupling.Q, self.rule.n,
                    self.params.d50_mm, dd0)
+        if self.numerics.bounds_update == "implicit":
+            out = self._solve_implicit_bounds(state, cm, deps, dd0, ab, ad, control)
+        else:
+            out = self._solve(state, cm, deps, dd0, ab, ad, control)
         fn0 = state.fn0
-        out = self._solve_fast(state, cm, deps, dd0, ab, ad, control) if self.numerics.compiled else None
-        if out is None:  # the general solver (and the located failures)
-            out = solve_increment(self.coupling, self.contact, lambda ev: c_of(cm, ev), state.sigma,
-                                  state.fn, state.fr, state.al, fn0, deps, list(dd0), ab, ad,
-                                  self.numerics.equilibrium_tol, self.numerics.max_iterations, control,
-                                  pp=self.packed)
         dsig, dd, (fn, fr, al, f0), D, S, info, deps = out
         e_new = e - (1.0 + e) * float(deps[0] + deps[1] + deps[2])
         try:
