@@ -1,0 +1,99 @@
+"""The bounding and dilatancy ratios alpha^b, alpha^d within an increment (numerics.bounds_update):
+at its start (``lagged``, the default) or at its end (``implicit``, `Material._solve_implicit_bounds`)."""
+
+import numpy as np
+import pytest
+
+from granlab import config as C
+from granlab.driver import run_test
+from granlab.micromech import Material, Numerics
+from granlab.micromech.increment import predictors
+from granlab.micromech.material import BOUNDS_TOL, KPA
+
+from .test_fold import KARLSRUHE_20
+
+
+
+def _hostun_material(mode: str) -> Material:
+    sand = C.load_sand(C.REPO_SANDS / "hostun.yaml")
+    return Material.from_sand(sand.parameters, numerics=Numerics(bounds_update=mode))
+
+
+def _loaded_state(mat: Material):
+    """A drained-like state part way up a strain-driven compression (a few lagged increments)."""
+    st = mat.initial_state(np.diag([100.0, 100.0, 100.0]), 0.60)
+    for _ in range(6):
+        _, st, _, _ = mat.update(st, np.array([2e-4, -0.6e-4, -0.6e-4, 0.0, 0.0, 0.0]))
+    return st
+
+
+def test_the_implicit_ratios_are_the_ratios_of_the_end_state():
+    """The fixed point: the increment solved with implicit ratios is the increment solved with
+    the ratios of its own end state held fixed (independently computed from e_end and p_end)."""
+    mat = _hostun_material("implicit")
+    st = _loaded_state(_hostun_material("lagged"))
+    deps = np.array([1e-3, -0.3e-3, -0.3e-3, 0.0, 0.0, 0.0])
+    sig, new, _, info = mat.update(st, deps)
+    ab_end, ad_end = mat.bounds(new.e, float(np.sum(sig[:3])) / 3.0)
+    N = st.fn.size
+    dd0 = np.empty((3, N, 3))
+    predictors(st.dd_last, st.S_last, st.deps_last, deps, mat.coupling.Q, mat.rule.n, mat.params.d50_mm, dd0)
+    fixed = mat._solve(st, mat._coupling_model(st.e), deps, dd0, ab_end, ad_end, None)
+    ab0, _ = mat.bounds(st.e, float(np.sum(st.sigma[:3])) / 3.0 / KPA)
+    assert abs(ab_end - ab0) > 1e3 * BOUNDS_TOL * ab0  # the ratios do move over the increment
+    np.testing.assert_allclose(fixed[0] / KPA, (sig * KPA - st.sigma) / KPA, rtol=0, atol=1e-6 * np.max(np.abs(sig)))
+    np.testing.assert_allclose(fixed[2][0], new.fn, rtol=1e-7)
+
+
+def _q_at(cfg_numerics: dict, eps_grid):
+    cfg = C.load_config(C.REPO_SANDS.parent / "quickstart.yaml").updated_copy(numerics=cfg_numerics)
+    res = run_test(cfg, cfg.tests[0])
+    assert res.status == "completed"
+    return np.interp(eps_grid, res.data["eps_a"], res.data["q_kPa"])
+
+
+@pytest.mark.slow
+def test_lagged_and_implicit_ratios_converge_to_one_curve():
+    """Both schemes are first order in the ratios: at fixed increments the gap between them
+    (q over the quickstart test, relative to max q) shrinks with the increment, by about half
+    per halving, towards one solution."""
+    grid = np.linspace(0.002, 0.2, 100)
+    gaps = []
+    for d in (2e-3, 1e-3, 5e-4):
+        num = {"step_control": "fixed", "d_eps": d}
+        ql = _q_at({**num, "bounds_update": "lagged"}, grid)
+        qi = _q_at({**num, "bounds_update": "implicit"}, grid)
+        gaps.append(float(np.max(np.abs(ql - qi)) / np.max(np.abs(qi))))
+    assert gaps[0] > gaps[1] > gaps[2]
+    assert gaps[2] < 0.7 * gaps[1] and gaps[1] < 0.7 * gaps[0]
+
+
+@pytest.mark.slow
+def test_implicit_ratios_end_the_lag_oscillation_at_the_critical_state():
+    """A dense drained test at 400 kPa of a set inside the Karlsruhe calibration bounds (the sweep's
+    set 20): near its critical state the stress ratio follows alpha^b, and alpha^b(p) lagged by
+    one increment feeds back with a gain n_b lambda xi (p/p_ref)^xi eta/3 = 1.1 > 1, so q
+    alternates from increment to increment (period two, whatever the increment) and the run
+    spends its budget of increments before 15 %.  With the ratios implicit it completes."""
+    par = dict(KARLSRUHE_20)
+    e_c = par["e_ref"] * np.exp(-par["lambda"] * 4.0 ** par["xi"])
+    tests = [{"name": "d", "initial": {"p_kPa": 400.0, "e0": 0.85 * e_c},
+              "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]
+    runs = {}
+    for mode in ("lagged", "implicit"):
+        cfg = C.config_from_dict({"sand": {"name": "k20", "source": "robustness sweep", "parameters": par},
+                                  "numerics": {"bounds_update": mode}, "tests": tests})
+        runs[mode] = run_test(cfg, cfg.tests[0])
+    lag, imp = runs["lagged"], runs["implicit"]
+    assert lag.status == "failed" and "budget" in lag.reason
+    dq = np.diff(lag.data["q_kPa"].to_numpy()[-200:])
+    assert np.mean(np.sign(dq[1:]) != np.sign(dq[:-1])) > 0.9  # alternating
+    assert imp.status == "completed"
+    assert len(imp.data) < 0.5 * len(lag.data)
+    dqi = np.diff(imp.data["q_kPa"].to_numpy()[-100:])
+    assert np.mean(np.sign(dqi[1:]) != np.sign(dqi[:-1])) < 0.1
+    # the gain of the lag at the lagged run's last state
+    last = lag.data.iloc[-1]
+    p, eta = last["p_kPa"], last["eta"]
+    gain = par["n_b"] * par["lambda"] * par["xi"] * (p / 100.0) ** par["xi"] * eta / 3.0
+    assert gain > 1.0
