@@ -41,6 +41,7 @@ _EYE6, _ZERO6 = np.eye(6), np.zeros(6)
 BOUNDS_TOL = 1e-10  # implicit bounds: (alpha^b, alpha^d) equal their end values to this relative tolerance
 BOUNDS_PER_RESIDUAL = 10.0  # ... or to this many times the equilibrium residual of the increment
 BOUNDS_MAX_ITER = 12
+BOUNDS_DAMPING = 4  # halvings of a Broyden step whose increment cannot be solved
 
 
 class MaterialError(GranlabError, ValueError):
@@ -272,16 +273,25 @@ class Material:
         out = self._solve(state, cm, deps, dd0, y[0], y[1], control)
         r = self._end_bounds(state.e, state, out) - y
         B = -np.eye(2)
-        for _ in range(BOUNDS_MAX_ITER):
+        it = 0
+        for it in range(1, BOUNDS_MAX_ITER + 1):
             if self._bounds_settled(r, y, out):
                 return out
             step = -np.linalg.solve(B, r)
-            y_new = y + step
-            if not np.all(y_new > 0.0):
-                break
             dd0 = dd0.copy()
             dd0[0] = out[1]  # the last solution starts the next
-            out = self._solve(state, cm, deps, dd0, y_new[0], y_new[1], control)
+            for _ in range(BOUNDS_DAMPING):  # a step whose increment cannot be solved is halved
+                y_new = y + step
+                try:
+                    if not np.all(y_new > 0.0):
+                        raise IncrementFailure("non-positive ratios", out[5])
+                    trial = self._solve(state, cm, deps, dd0, y_new[0], y_new[1], control)
+                    break
+                except IncrementFailure:
+                    step = 0.5 * step
+            else:
+                break
+            out = trial
             r_new = self._end_bounds(state.e, state, out) - y_new
             dr = r_new - r
             B += np.outer(dr - B @ step, step) / float(step @ step)
@@ -291,7 +301,7 @@ class Material:
         raise IncrementFailure(
             f"the bounding and dilatancy ratios of the increment do not settle (alpha^b = {y[0]:.6g}, "
             f"alpha^d = {y[1]:.6g}, off their end values by {np.max(np.abs(r) / np.abs(y)):.2e} after "
-            f"{BOUNDS_MAX_ITER} iterations)", out[5])
+            f"{it} iterations)", out[5])
 
     def _advance(self, state: State, deps: np.ndarray, control: Control | None):
         e = state.e
