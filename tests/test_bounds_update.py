@@ -7,7 +7,7 @@ import pytest
 from granlab import config as C
 from granlab.driver import run_test
 from granlab.micromech import Material, Numerics
-from granlab.micromech.increment import predictors
+from granlab.micromech import increment  # the module: a kernel in this namespace would be probed by collection
 from granlab.micromech.material import BOUNDS_TOL, KPA
 
 from .test_fold import KARLSRUHE_20
@@ -37,7 +37,7 @@ def test_the_implicit_ratios_are_the_ratios_of_the_end_state():
     ab_end, ad_end = mat.bounds(new.e, float(np.sum(sig[:3])) / 3.0)
     N = st.fn.size
     dd0 = np.empty((3, N, 3))
-    predictors(st.dd_last, st.S_last, st.deps_last, deps, mat.coupling.Q, mat.rule.n, mat.params.d50_mm, dd0)
+    increment.predictors(st.dd_last, st.S_last, st.deps_last, deps, mat.coupling.Q, mat.rule.n, mat.params.d50_mm, dd0)
     fixed = mat._solve(st, mat._coupling_model(st.e), deps, dd0, ab_end, ad_end, None)
     ab0, _ = mat.bounds(st.e, float(np.sum(st.sigma[:3])) / 3.0 / KPA)
     assert abs(ab_end - ab0) > 1e3 * BOUNDS_TOL * ab0  # the ratios do move over the increment
