@@ -58,27 +58,50 @@ COLUMNS = ("scale", "design", "set", "path", "status", "reason_class", "reason",
            "rollbacks", "nan", "params")
 
 
+E0_RANGE = (0.35, 1.2)  # the initial void ratios the sweep uses: e0 = ratio x e_c(p0) clipped to this
+# each path's initial state: (p0 [kPa], e0 / e_c(p0) as designed)
+PATH_STATES = {"drained_dense_p400": (400.0, 0.85), "drained_loose_p100": (100.0, 1.02),
+               "undrained_compression_p200": (200.0, 0.97), "undrained_extension_p200": (200.0, 0.97),
+               "undrained_cycles_p100": (100.0, 0.97), "true_triaxial_b0.5_p200": (200.0, 0.9),
+               "constant_p_p200": (200.0, 0.9)}
+
+
+def initial_void_ratio(e_c, path: str) -> float:
+    """e0 of a path: its designed ratio to the set's critical void ratio e_c(p0), clipped to E0_RANGE."""
+    p0, ratio = PATH_STATES[path]
+    return float(np.clip(ratio * e_c(p0), *E0_RANGE))
+
+
 def _paths(e_c) -> dict[str, dict]:
     """The seven paths; e_c(p) is the set's critical void ratio at p [kPa]."""
-    def e0(p, ratio):
-        return float(np.clip(ratio * e_c(p), 0.35, 1.2))
+    def ini(path):
+        return {"p_kPa": PATH_STATES[path][0], "e0": initial_void_ratio(e_c, path)}
     tx = lambda **kw: {"kind": "triaxial", **kw}  # noqa: E731
     return {
-        "drained_dense_p400": ({"p_kPa": 400.0, "e0": e0(400, 0.85)}, [tx(until={"eps_a": 0.20})]),
-        "drained_loose_p100": ({"p_kPa": 100.0, "e0": e0(100, 1.02)}, [tx(until={"eps_a": 0.20})]),
-        "undrained_compression_p200": ({"p_kPa": 200.0, "e0": e0(200, 0.97)},
+        "drained_dense_p400": (ini("drained_dense_p400"), [tx(until={"eps_a": 0.20})]),
+        "drained_loose_p100": (ini("drained_loose_p100"), [tx(until={"eps_a": 0.20})]),
+        "undrained_compression_p200": (ini("undrained_compression_p200"),
                                        [tx(drainage="undrained", until={"eps_a": 0.15, "liquefaction": True})]),
-        "undrained_extension_p200": ({"p_kPa": 200.0, "e0": e0(200, 0.97)},
+        "undrained_extension_p200": (ini("undrained_extension_p200"),
                                      [tx(drainage="undrained", direction="extension",
                                          until={"eps_a": -0.15, "liquefaction": True})]),
-        "undrained_cycles_p100": ({"p_kPa": 100.0, "e0": e0(100, 0.97)},
+        "undrained_cycles_p100": (ini("undrained_cycles_p100"),
                                   [{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
                                     "amplitude_q_kPa": 30.0, "until": {"cycles": 5, "eps_a_da": 0.05,
                                                                         "liquefaction": True}}]),
-        "true_triaxial_b0.5_p200": ({"p_kPa": 200.0, "e0": e0(200, 0.9)},
+        "true_triaxial_b0.5_p200": (ini("true_triaxial_b0.5_p200"),
                                     [{"kind": "true_triaxial", "b": 0.5, "until": {"eps_a": 0.15}}]),
-        "constant_p_p200": ({"p_kPa": 200.0, "e0": e0(200, 0.9)}, [tx(lateral="p", until={"eps_a": 0.20})]),
+        "constant_p_p200": (ini("constant_p_p200"), [tx(lateral="p", until={"eps_a": 0.20})]),
     }
+
+
+def state_as_designed(row: dict) -> bool:
+    """Whether a run's e0 is its path's designed ratio to e_c(p0) (False where E0_RANGE clipped it:
+    the set's critical state line lies outside the void ratios the sweep uses, and the test
+    starts far denser or looser than its path says)."""
+    p0, ratio = PATH_STATES[row["path"]]
+    e = ratio * critical_void_ratio(yaml.safe_load(row["params"]))(p0)
+    return E0_RANGE[0] <= e <= E0_RANGE[1]
 
 
 def design(n_sets: int, scale: str, seed: int) -> list[tuple[str, int, dict]]:
@@ -237,6 +260,22 @@ def report(rows: list[dict], command: str) -> str:
             lab = f"**{pname}**" if pname == "all" else pname
             lines.append(f"| {scale} | {lab} | {len(rr)} | {nf} | {100 * nf / len(rr):.2f} % | {nm} | "
                          f"{100 * (nf - nm) / len(rr):.2f} % | {nan} | {t:.3f} |")
+    lines += ["", "By design, and by whether a run starts at its path's designed e0 / e_c(p0) or at a void",
+              f"ratio clipped to {E0_RANGE[0]}-{E0_RANGE[1]} (a set whose critical state line lies outside that range):", "",
+              "| hardening scale | design | runs | failed | failure rate | runs at the designed e0 | failed there "
+              "| runs at a clipped e0 | failed there |", "|---|---|---|---|---|---|---|---|---|"]
+    designed = {id(r): state_as_designed(r) for r in rows}
+    for scale in sorted({r["scale"] for r in rows}):
+        for dname in sorted({r["design"] for r in rows}):
+            rr = [r for r in rows if r["scale"] == scale and r["design"] == dname]
+            if not rr:
+                continue
+            nf = sum(r["status"] not in ok for r in rr)
+            a = [r for r in rr if designed[id(r)]]
+            b = [r for r in rr if not designed[id(r)]]
+            fa, fb = (sum(r["status"] not in ok for r in x) for x in (a, b))
+            lines.append(f"| {scale} | {dname} | {len(rr)} | {nf} | {100 * nf / len(rr):.2f} % | {len(a)} | {fa} | "
+                         f"{len(b)} | {fb} |")
     lines += ["", "Reasons of the runs that did not complete:", "",
               "| hardening scale | status | kind | reason (numbers removed) | runs |", "|---|---|---|---|---|"]
     counts: dict[tuple, int] = {}

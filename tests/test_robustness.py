@@ -156,3 +156,22 @@ def test_the_sweep_draws_h_inside_the_schema():
     lo, lo_incl, hi, hi_incl = field_range(SandParameters.model_fields["h"])
     for scale, (h_lo, h_hi) in _sweep_module().H_BOUNDS.items():
         assert (h_lo >= lo if lo_incl else h_lo > lo) and (h_hi <= hi if hi_incl else h_hi < hi), scale
+
+
+def test_the_sweep_names_the_runs_whose_e0_it_clipped():
+    """A path starts at its designed e0 / e_c(p0) where that lies in the sweep's range of void
+    ratios, else at the clipped void ratio, and the report tells the two apart.  e_c by hand
+    (e_ref exp(-lambda (p/p_ref)^xi)) for a set whose line is inside the range and one whose
+    line at 200 kPa lies at 0.151, below it (the Hostun set 4 of the sweep's design)."""
+    import math
+
+    rs = _sweep_module()
+    inside = {"e_ref": 0.93, "lambda": 0.49, "xi": 0.2, "p_ref_kPa": 100}
+    below = {"e_ref": 0.5, "lambda": 1.063825530805061, "xi": 0.17038545128597757, "p_ref_kPa": 100}
+    for par, designed in ((inside, True), (below, False)):
+        e_c = par["e_ref"] * math.exp(-par["lambda"] * 2.0 ** par["xi"])
+        e0 = rs.initial_void_ratio(rs.critical_void_ratio(par), "undrained_compression_p200")
+        assert e0 == pytest.approx(0.97 * e_c if designed else 0.35, rel=1e-12)
+        row = {"path": "undrained_compression_p200", "params": yaml.safe_dump(par)}
+        assert rs.state_as_designed(row) is designed
+    assert rs._paths(rs.critical_void_ratio(below))["undrained_compression_p200"][0]["e0"] == 0.35
