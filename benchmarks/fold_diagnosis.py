@@ -2,6 +2,7 @@
 """Is a "no descent" stop a fold of the contacts' equilibrium, or a weakness of the solver?
 
     python benchmarks/fold_diagnosis.py [--scale kn_over_fn] [--case karlsruhe 20 undrained_compression_p200 ...]
+        [--at first|last] [--line]
 
 For each case (a set of the robustness sweep, ``benchmarks/robustness_sweep.py``, and one of its
 paths) the test is run at the default numerics until its first increment that the material
@@ -23,6 +24,13 @@ Newton cannot solve.  From the committed state of that increment, with nothing e
 
 As a control of step 2, the same enumeration on the committed state of a solved increment 20
 increments earlier (a continuous solution exists there: the check must find a consistent pattern).
+
+With ``--at last`` the increment diagnosed is the one the run stopped on, after its cut-backs
+(its committed state may carry an imbalance a stall acceptance let through: step 1 then also
+shows the increment scaled by 0, the committed state's own residual).  With ``--line`` the
+merit is also sampled along each full Newton step of that increment: a merit that falls to a
+kink where contacts switch between elastic and plastic and rises beyond it, its minimum above
+the tolerance, is a non-smooth floor of the Newton, not a fold.
 
 The script prints one block per case.  It reads the solver's internals (a diagnostic, not part
 of the product).
@@ -59,10 +67,11 @@ MAX_UNITS = 12
 CONTROL_BACK = 20
 
 
-def first_failure(scale: str, dname: str, i: int, path: str):
+def first_failure(scale: str, dname: str, i: int, path: str, at: str = "first"):
     """(material, committed state, strain guess, control, control case) of the first increment
-    of the case that the material Newton could not solve (the control case: the same four of a
-    solved increment up to CONTROL_BACK increments before), or None if every increment was solved."""
+    of the case that the material Newton could not solve (``at="last"``: the last, the one the
+    run stopped on after its cut-backs; the control case: the same four of a solved increment up
+    to CONTROL_BACK increments before), or None if every increment was solved."""
     par = next(p for d, k, p in RS.design(64, scale, 2026) if d == dname and k == i)
     initial, steps = RS._paths(RS.critical_void_ratio(par))[path]
     cfg = C.config_from_dict({"sand": {"name": f"{dname}-{i}", "source": "robustness sweep", "parameters": par},
@@ -75,10 +84,10 @@ def first_failure(scale: str, dname: str, i: int, path: str):
         try:
             out = advance(self, state, deps, control)
         except MAT.IncrementFailure:
-            if not found:
+            if not found or at == "last":
                 found.append((self, state, np.array(deps), control, solved[0] if solved else None))
             raise
-        if not found:
+        if not found or at == "last":
             solved.append((self, state, np.array(deps), control))
         return out
 
@@ -87,7 +96,7 @@ def first_failure(scale: str, dname: str, i: int, path: str):
         res = run_test(cfg, cfg.tests[0])
     finally:
         MAT.Material._advance = advance
-    return (found[0] if found else None), res
+    return (found[-1] if found else None), res
 
 
 def _solver(mat, state, deps, control, scale: float):
@@ -105,7 +114,7 @@ def scaled_increments(mat, state, deps, control) -> list[str]:
     """Step 1: the Newton's end at the increment scaled down."""
     out = []
     N = state.fn.size
-    for scale in (1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
+    for scale in (1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 0.0):
         s, de, _, _ = _solver(mat, state, deps, control, scale)
         dd0 = np.empty((3, N, 3))
         predictors(state.dd_last, state.S_last, state.deps_last, de, mat.coupling.Q, mat.rule.n,
@@ -115,7 +124,51 @@ def scaled_increments(mat, state, deps, control) -> list[str]:
             res, how = info.residual, "solved" if info.residual <= mat.numerics.equilibrium_tol else "stall accepted"
         except H.IncrementFailure as exc:
             res, how = exc.info.residual, "failed"
-        out.append(f"  scale {scale:.0e}: {how:14s} residual {res:.3e}  residual/scale {res / scale:.3e}")
+        per = f"  residual/scale {res / scale:.3e}" if scale else "  (the committed state's own residual)"
+        out.append(f"  scale {scale:.0e}: {how:14s} residual {res:.3e}{per}")
+    return out
+
+
+def newton_line(mat, state, deps, control, iterations: int = 8, points: int = 21) -> list[str]:
+    """The merit along the full Newton step, sampled at `points` steps in [0, 1], over
+    `iterations` Newton iterations from the predictor (each from the best sample of the one
+    before): where the merit falls to a kink at which contacts switch between elastic and
+    plastic and rises beyond it, with the minimum above the tolerance, the Newton has met a
+    non-smooth floor rather than a fold."""
+    s, de, _, _ = _solver(mat, state, deps, control, 1.0)
+    N, n3 = state.fn.size, s.n3
+    dd0 = np.empty((3, N, 3))
+    predictors(state.dd_last, state.S_last, state.deps_last, de, mat.coupling.Q, mat.rule.n,
+               mat.params.d50_mm, dd0)
+    x = s.predict(list(dd0), de)
+    out = []
+    for it in range(iterations):
+        s.linearize(x)
+        dx = s.condensed_newton(x.contacts.K, x.R)
+        if dx is None:
+            dx = np.linalg.lstsq(s.J, -x.R, rcond=None)[0]
+        samples, best = [], None
+        for t in np.linspace(0.0, 1.0, points):
+            dd_t = x.dd + t * dx[:n3].reshape(N, 3)
+            ds_t = x.dsig + t * dx[n3:n3 + 6]
+            de_t = x.deps + t * dx[n3 + 6:] if s.mixed else x.deps
+            try:
+                ct = s.evaluate(dd_t)
+            except H.ContactFailure:
+                continue
+            R, m = s.residual(dd_t, ds_t, de_t, ct)
+            samples.append((t, m, ct.info.n_plastic))
+            if best is None or m < best.merit:
+                best = H._Iterate(m, dd_t, ds_t, de_t, ct, R, t, "newton")
+        if best is None:
+            out.append(f"  iteration {it}: every sample failed in the contact law")
+            break
+        t_b, m_b, n_b = min(samples, key=lambda v: v[1])
+        out.append(f"  iteration {it}: merit {samples[0][1]:.3e} (plastic {samples[0][2]}) -> min {m_b:.3e} at "
+                   f"step {t_b:.2f} (plastic {n_b}), at step 1 {samples[-1][1]:.3e} (plastic {samples[-1][2]})")
+        if m_b <= mat.numerics.equilibrium_tol or t_b == 0.0:
+            break
+        x = best
     return out
 
 
@@ -175,21 +228,28 @@ def main(argv=None):
     ap.add_argument("--scale", default="kn_over_fn", choices=list(RS.H_BOUNDS))
     ap.add_argument("--case", nargs=3, action="append", metavar=("DESIGN", "SET", "PATH"),
                     help="a set of the sweep and its path (default: Karlsruhe sets 20 and 29)")
+    ap.add_argument("--at", choices=("first", "last"), default="first",
+                    help="diagnose the first increment the Newton could not solve, or the last (the stop)")
+    ap.add_argument("--line", action="store_true",
+                    help="also sample the merit along the Newton steps of that increment")
     a = ap.parse_args(argv)
     cases = [(d, int(k), p) for d, k, p in a.case] if a.case else CASES
     for dname, i, path in cases:
         print(f"== {a.scale} {dname} set {i} {path}")
-        got, res = first_failure(a.scale, dname, i, path)
+        got, res = first_failure(a.scale, dname, i, path, a.at)
         print(f"  the run: {res.status}; {res.reason}")
         if got is None:
             print("  every increment was solved")
             continue
         mat, state, deps, control, ctl_case = got
         sg = state.sigma / KPA
-        print(f"  first unsolved increment from e = {state.e:.4f}, p = {np.sum(sg[:3]) / 3:.2f} kPa, "
+        print(f"  {a.at} unsolved increment from e = {state.e:.4f}, p = {np.sum(sg[:3]) / 3:.2f} kPa, "
               f"q = {sg[0] - sg[1]:.2f} kPa, |d eps| = {np.max(np.abs(deps)):.3g}")
         print("\n".join(scaled_increments(mat, state, deps, control)))
         print("\n".join(patterns(mat, state, deps, control)))
+        if a.line:
+            print("  the merit along the Newton steps (a sample of 21 points of each full step):")
+            print("\n".join(newton_line(mat, state, deps, control)))
         if ctl_case is not None:
             print("  control, a solved increment before:")
             print("\n".join(patterns(*ctl_case)))
