@@ -338,6 +338,8 @@ def main(argv=None):
     ap.add_argument("--report", type=Path, default=None, help="also write the report here")
     ap.add_argument("--implicit-bounds", action="store_true",
                     help="numerics.bounds_update: implicit (the bounding and dilatancy ratios at the end of each increment)")
+    ap.add_argument("--bounds-tol", type=float, default=None,
+                    help="numerics.bounds_tol with --implicit-bounds (default: the config's default)")
     ap.add_argument("--recheck-limit-points", type=Path, default=None, metavar="RESULTS_CSV",
                     help="rerun the model-limit stops of a results.csv at smaller increments and print the table")
     a = ap.parse_args(argv)
@@ -346,7 +348,8 @@ def main(argv=None):
         return
     cmd = "python benchmarks/robustness_sweep.py " + " ".join(argv if argv is not None else sys.argv[1:])
     rows = sweep(a.sets, a.scales, a.seed, a.workers, a.out,
-                 numerics={"bounds_update": "implicit"} if a.implicit_bounds else None)
+                 numerics=({"bounds_update": "implicit", **({} if a.bounds_tol is None else {"bounds_tol": a.bounds_tol})}
+                           if a.implicit_bounds else None))
     text = report(rows, cmd.strip())
     (a.out / "report.md").write_text(text)
     if a.report:

@@ -14,9 +14,9 @@ from .test_fold import KARLSRUHE_20
 
 
 
-def _hostun_material(mode: str) -> Material:
+def _hostun_material(mode: str, tol: float = 0.0) -> Material:
     sand = C.load_sand(C.REPO_SANDS / "hostun.yaml")
-    return Material.from_sand(sand.parameters, numerics=Numerics(bounds_update=mode))
+    return Material.from_sand(sand.parameters, numerics=Numerics(bounds_update=mode, bounds_tol=tol))
 
 
 def _loaded_state(mat: Material):
@@ -43,6 +43,43 @@ def test_the_implicit_ratios_are_the_ratios_of_the_end_state():
     assert abs(ab_end - ab0) > 1e3 * BOUNDS_TOL * ab0  # the ratios do move over the increment
     np.testing.assert_allclose(fixed[0] / KPA, (sig * KPA - st.sigma) / KPA, rtol=0, atol=1e-6 * np.max(np.abs(sig)))
     np.testing.assert_allclose(fixed[2][0], new.fn, rtol=1e-7)
+
+
+def test_settled_ratios_stay_within_their_tolerance_of_the_fixed_point():
+    """At numerics.bounds_tol = 0.1 the ratios settle within a tenth of their change over the
+    increment: the stress increment lies within a tenth of the lag's gap (the lagged ratios are
+    off by the whole change) from the fixed point's, and the state keeps the ratios' change,
+    computed here from the start and end states by Eqs. 6-7."""
+    st = _loaded_state(_hostun_material("lagged"))
+    deps = np.array([1e-3, -0.3e-3, -0.3e-3, 0.0, 0.0, 0.0])
+    sig = {}
+    for name, mat in (("fixed point", _hostun_material("implicit")), ("tol", _hostun_material("implicit", 0.1)),
+                      ("lagged", _hostun_material("lagged"))):
+        sig[name], new, _, _ = mat.update(st, deps)
+        if name == "tol":
+            sp = mat.params
+            p0, p1 = float(np.sum(st.sigma[:3])) / 3.0 / KPA, float(np.sum(sig[name][:3])) / 3.0
+            ec = [sp.e_ref * np.exp(-sp.lambda_ * (p / sp.p_ref_kPa) ** sp.xi) for p in (p0, p1)]
+            acc = np.tan(np.radians(sp.phi_c_deg)) - sp.m
+            ab = [acc * (c / e) ** sp.n_b for c, e in zip(ec, (st.e, new.e))]
+            np.testing.assert_allclose(new.dbounds_last[0], ab[1] - ab[0], rtol=1e-9)
+    gap = np.max(np.abs(sig["lagged"] - sig["fixed point"]))
+    assert gap > 0.0
+    assert np.max(np.abs(sig["tol"] - sig["fixed point"])) <= 0.1 * gap
+
+
+def test_the_implicit_ratios_start_from_the_last_increments_change():
+    """The first guess: the start ratios plus the last increment's change, scaled by the
+    projection of the strain increment on the last one; the start ratios with no last increment."""
+    mat = _hostun_material("implicit", 0.1)
+    st = _loaded_state(mat)
+    dl, db = st.deps_last, st.dbounds_last
+    assert np.all(db != 0.0)
+    deps = 0.5 * dl + np.array([0.0, 0.0, 0.0, 1e-4, 0.0, 0.0])
+    guess = mat.predicted_bounds(st, deps, 0.8, 1.2)
+    np.testing.assert_allclose(guess, np.array([0.8, 1.2]) + 0.5 * db, rtol=1e-12)
+    fresh = mat.initial_state(np.diag([100.0, 100.0, 100.0]), 0.60)
+    np.testing.assert_array_equal(mat.predicted_bounds(fresh, deps, 0.8, 1.2), [0.8, 1.2])
 
 
 def _q_at(cfg_numerics: dict, eps_grid):

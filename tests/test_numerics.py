@@ -15,7 +15,7 @@ CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 
 # the shared fields and their defaults before the solver defaults were written once (README, "A config")
 SHARED = {"rule": "bazant_oh_37", "contact_tol": 1e-11, "contact_substeps": 1, "equilibrium_tol": 1e-9,
-          "nv_update": "implicit", "bounds_update": "lagged"}
+          "nv_update": "implicit", "bounds_update": "lagged", "bounds_tol": 0.2}
 
 
 def test_the_config_and_the_material_share_these_fields():
@@ -30,7 +30,7 @@ def test_each_shared_default_agrees_and_is_unchanged(name):
 
 def test_the_driver_hands_every_shared_field_on():
     chosen = {"rule": "lebedev_17", "contact_tol": 1e-10, "contact_substeps": 3, "equilibrium_tol": 1e-8,
-              "nv_update": "lagged", "bounds_update": "implicit"}
+              "nv_update": "lagged", "bounds_update": "implicit", "bounds_tol": 0.0}
     assert all(chosen[k] != v for k, v in SHARED.items())  # every field away from its default
     cfg = C.load_config(CONFIGS / "quickstart.yaml").updated_copy(numerics=chosen)
     num = build_material(cfg, cfg.tests[0]).numerics

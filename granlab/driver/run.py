@@ -136,7 +136,7 @@ def build_material(cfg: C.Config, test: C.TestConfig) -> Material:
     num = cfg.numerics
     numerics = Numerics(rule=num.rule, contact_tol=num.contact_tol, contact_substeps=num.contact_substeps,
                         equilibrium_tol=num.equilibrium_tol, nv_update=num.nv_update,
-                        bounds_update=num.bounds_update)
+                        bounds_update=num.bounds_update, bounds_tol=num.bounds_tol)
     return Material.from_sand(cfg.sand.parameters, cfg.effective_fabric, test.omega_deg, numerics)
 
 

@@ -64,6 +64,9 @@ class Numerics:
     # the bounding and dilatancy ratios alpha^b, alpha^d of an increment: at its start ("lagged"),
     # or at its end ("implicit", solved with it by a Broyden iteration on the two numbers)
     bounds_update: str = "lagged"
+    # implicit ratios: settled where they equal their end values to this fraction of their change
+    # over the increment (0: to BOUNDS_TOL, the fixed point itself)
+    bounds_tol: float = 0.2
     compiled: bool = True  # the compiled increment where it applies (False: always the general solver)
 
 
@@ -250,33 +253,58 @@ class Material:
                                   pp=self.packed)
         return out
 
-    def _end_bounds(self, e: float, state: State, out) -> np.ndarray:
+    def _end_bounds(self, e: float, state: State, out) -> tuple[float, float]:
         """(alpha^b, alpha^d) at the end of the solved increment ``out``."""
         dsig, deps = out[0], out[6]
         e_end = e - (1.0 + e) * float(deps[0] + deps[1] + deps[2])
-        sg = state.sigma + dsig
-        return np.array(self.bounds(e_end, float(sg[0] + sg[1] + sg[2]) / 3.0 / KPA))
+        sg, ds = state.sigma, dsig
+        ab, ad = self.bounds(e_end, float(sg[0] + ds[0] + sg[1] + ds[1] + sg[2] + ds[2]) / 3.0 / KPA)
+        return float(ab), float(ad)
+
+    def _bounds_settled(self, r, y, out, change) -> bool:
+        """The ratios y equal their end values (off by r) to ``numerics.bounds_tol`` of their
+        change over the increment (``change``), to BOUNDS_TOL, or to what the increment's own
+        residual resolves (a Newton accepted at its stall resolves no better).  Pairs of floats
+        (once per solve: plain arithmetic)."""
+        rel = max(BOUNDS_TOL, BOUNDS_PER_RESIDUAL * out[5].residual)
+        tol = self.numerics.bounds_tol
+        return all(abs(ri) <= max(rel * abs(yi), tol * abs(ci)) for ri, yi, ci in zip(r, y, change))
 
     @staticmethod
-    def _bounds_settled(r, y, out) -> bool:
-        """The ratios equal their end values to BOUNDS_TOL, or to what the increment's own
-        residual resolves (a Newton accepted at its stall resolves no better)."""
-        return bool(np.all(np.abs(r) <= max(BOUNDS_TOL, BOUNDS_PER_RESIDUAL * out[5].residual) * np.abs(y)))
+    def predicted_bounds(state: State, deps, ab: float, ad: float) -> tuple[float, float]:
+        """The first guess of the implicit ratios of the increment deps: those of its start plus
+        the change over the last increment, scaled by the projection of deps on the last strain
+        increment (the start ratios where there is no last increment, or the guess is not positive)."""
+        dl = state.deps_last
+        nl = float(np.dot(dl, dl))
+        if nl > 0.0:
+            k = float(np.dot(deps, dl)) / nl
+            db = state.dbounds_last
+            g = (ab + float(db[0]) * k, ad + float(db[1]) * k)
+            if g[0] > 0.0 and g[1] > 0.0:
+                return g
+        return ab, ad
 
     def _solve_implicit_bounds(self, state: State, cm, deps, dd0, ab: float, ad: float,
                                control: Control | None):
         """The increment with (alpha^b, alpha^d) at its end: y = (ab, ad) solves
-        y = bounds(e_end(y), p_end(y)), by Broyden's method on r(y) = bounds(end(y)) - y from the
-        lagged ratios (its Jacobian started at -I: the first step is the fixed-point one), each
-        evaluation one increment warm-started from the last."""
-        y = np.array([ab, ad])
+        y = bounds(e_end(y), p_end(y)) to ``numerics.bounds_tol`` of the ratios' change over the
+        increment, by Broyden's method on r(y) = bounds(end(y)) - y from `predicted_bounds`
+        (its Jacobian started at -I: the first step is the fixed-point one), each evaluation one
+        increment warm-started from the last.  Returns (the increment, the ratios' change)."""
+        y = self.predicted_bounds(state, deps, ab, ad)
         out = self._solve(state, cm, deps, dd0, y[0], y[1], control)
-        r = self._end_bounds(state.e, state, out) - y
+        end = self._end_bounds(state.e, state, out)
+        if self._bounds_settled((end[0] - y[0], end[1] - y[1]), y, out, (end[0] - ab, end[1] - ad)):
+            return out, np.array([end[0] - ab, end[1] - ad])  # the common case: the guess holds
+        y0 = np.array([ab, ad])
+        y, end = np.array(y), np.array(end)
+        r = end - y
         B = -np.eye(2)
         it = 0
         for it in range(1, BOUNDS_MAX_ITER + 1):
-            if self._bounds_settled(r, y, out):
-                return out
+            if it > 1 and self._bounds_settled(r, y, out, end - y0):
+                return out, end - y0
             step = -np.linalg.solve(B, r)
             dd0 = dd0.copy()
             dd0[0] = out[1]  # the last solution starts the next
@@ -292,12 +320,13 @@ class Material:
             else:
                 break
             out = trial
-            r_new = self._end_bounds(state.e, state, out) - y_new
+            end = np.array(self._end_bounds(state.e, state, out))
+            r_new = end - y_new
             dr = r_new - r
             B += np.outer(dr - B @ step, step) / float(step @ step)
             y, r = y_new, r_new
-        if self._bounds_settled(r, y, out):
-            return out
+        if self._bounds_settled(r, y, out, end - y0):
+            return out, end - y0
         raise IncrementFailure(
             f"the bounding and dilatancy ratios of the increment do not settle (alpha^b = {y[0]:.6g}, "
             f"alpha^d = {y[1]:.6g}, off their end values by {np.max(np.abs(r) / np.abs(y)):.2e} after "
@@ -315,8 +344,9 @@ class Material:
         dd0 = np.empty((3, N, 3))  # the compiled increment takes them stacked; the general solver, each
         predictors(state.dd_last, state.S_last, state.deps_last, deps, self.coupling.Q, self.rule.n,
                    self.params.d50_mm, dd0)
+        dbounds = None
         if self.numerics.bounds_update == "implicit":
-            out = self._solve_implicit_bounds(state, cm, deps, dd0, ab, ad, control)
+            out, dbounds = self._solve_implicit_bounds(state, cm, deps, dd0, ab, ad, control)
         else:
             out = self._solve(state, cm, deps, dd0, ab, ad, control)
         fn0 = state.fn0
@@ -328,7 +358,7 @@ class Material:
             raise IncrementFailure(str(exc), info) from None
         sig = state.sigma + dsig
         # the arrays are this increment's own results (or the committed state's fn0): adopted, not copied
-        new = State.adopt(sig, e_new, fn, fr, al, f0 if self.params.cap.enabled else fn0, dd, deps, S)
+        new = State.adopt(sig, e_new, fn, fr, al, f0 if self.params.cap.enabled else fn0, dd, deps, S, dbounds)
         return deps, sig / KPA, new, D / KPA, info
 
 

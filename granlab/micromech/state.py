@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -24,6 +24,8 @@ class State:
     al    : (N, 2) back-ratios alpha;    fn0 : (N,) cap sizes (cap off: unused)
     dd_last, deps_last, S_last : the last converged increment (contact displacements,
         strain) and d(delta)/d(eps) there; used only to predict the next increment.
+    dbounds_last : (2,) the change of (alpha^b, alpha^d) over the last increment where they
+        were implicit (else zeros); used only to predict those of the next.
     """
 
     sigma: np.ndarray
@@ -35,6 +37,7 @@ class State:
     dd_last: np.ndarray
     deps_last: np.ndarray
     S_last: np.ndarray
+    dbounds_last: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     def __post_init__(self):
         for f in fields(self):
@@ -44,13 +47,15 @@ class State:
         object.__setattr__(self, "e", float(self.e))
 
     @classmethod
-    def adopt(cls, sigma, e, fn, fr, al, fn0, dd_last, deps_last, S_last) -> "State":
+    def adopt(cls, sigma, e, fn, fr, al, fn0, dd_last, deps_last, S_last, dbounds_last=None) -> "State":
         """A State over float arrays that the caller hands over and no longer writes: they are made
         read-only in place instead of copied (the material's own results, once per increment);
         an array of another dtype or not in C order is copied."""
         st = object.__new__(cls)
         d = st.__dict__
-        for name, v in zip(_ARRAYS, (sigma, fn, fr, al, fn0, dd_last, deps_last, S_last)):
+        if dbounds_last is None:
+            dbounds_last = np.zeros(2)
+        for name, v in zip(_ARRAYS, (sigma, fn, fr, al, fn0, dd_last, deps_last, S_last, dbounds_last)):
             if v.dtype != np.float64 or not v.flags.c_contiguous:
                 v = _freeze(v)
             v.setflags(write=False)
