@@ -70,8 +70,9 @@ class NumericsConfig(_Strict):
         _SOLVER.bounds_update, description="bounding and dilatancy ratios alpha^b, alpha^d within an increment: "
         "at its start (lagged) or at its end, solved with it (implicit)")
     bounds_tol: Num = Field(_SOLVER.bounds_tol, ge=0, le=1, description="implicit ratios: settled where they equal "
-                            "their end values to this fraction of their change over the increment (0: the fixed "
-                            "point to 1e-10), range [0, 1]")
+                            "their end values to this fraction of their change over the increment, else the closest "
+                            "are taken (0: the fixed point to 1e-10, an increment whose ratios do not settle is cut "
+                            "back), range [0, 1]")
     max_cutbacks: Int = Field(12, ge=0, le=40, description="halvings of an increment before giving up, range [0, 40]")
     max_increments: Int = Field(5_000, ge=1, le=INCREMENTS_MAX, description="the budget of each step: increments "
                                 "before it stops INCOMPLETE, range [1, 100000] (1-4 ms each)")

@@ -134,3 +134,29 @@ def test_implicit_ratios_end_the_lag_oscillation_at_the_critical_state():
     p, eta = last["p_kPa"], last["eta"]
     gain = par["n_b"] * par["lambda"] * par["xi"] * (p / 100.0) ** par["xi"] * eta / 3.0
     assert gain > 1.0
+
+
+def test_ratios_that_do_not_settle_take_the_closest_not_a_cut_back():
+    """A set of the robustness sweep (Hostun design, set 1: e0 = 1.2, dense of its e_c = 1.47 at
+    400 kPa) softens so steeply past its peak (q from 4.5 to 3.5 MPa within 0.6 % of strain) that
+    the end state hangs on the ratios too steeply for them to settle.  Taking the increment with
+    the closest ratios, the implicit run follows the lagged one in increments and curve (with a
+    failure and a cut-back instead, it took 1064 increments, 17 times the lagged 61): peak and
+    end of q within 2 % of the lagged run's, which converges to the same solution."""
+    par = {"kn0_N_per_mm": 183.3795955439618, "ne": 0.04271558002271146, "krR": 0.38767067655568094,
+           "phi_c_deg": 39.80877992417972, "e_ref": 2.0795157596030416, "lambda": 0.2842420377583952,
+           "xi": 0.13689167688279516, "n_b": 3.3606811607151292, "n_d": 3.2887549153002045,
+           "A_d": 0.43489047789515906, "h": 7.161934913137645, "d50_mm": 1.3, "hardening_scale": "kn_over_fn"}
+    tests = [{"name": "d", "initial": {"p_kPa": 400.0, "e0": 1.2},
+              "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]
+    runs = {}
+    for mode in ("lagged", "implicit"):
+        cfg = C.config_from_dict({"sand": {"name": "h1", "source": "robustness sweep", "parameters": par},
+                                  "numerics": {"bounds_update": mode}, "tests": tests})
+        runs[mode] = run_test(cfg, cfg.tests[0])
+        assert runs[mode].status == "completed", runs[mode].reason
+    lag, imp = runs["lagged"].data, runs["implicit"].data
+    assert len(imp) <= 1.5 * len(lag)
+    assert imp["q_kPa"].max() == pytest.approx(lag["q_kPa"].max(), rel=0.02)
+    assert imp["q_kPa"].iloc[-1] == pytest.approx(lag["q_kPa"].iloc[-1], rel=0.02)
+    assert imp["q_kPa"].max() > 1.5 * imp["q_kPa"].iloc[-1]  # the steep softening is there

@@ -65,7 +65,8 @@ class Numerics:
     # or at its end ("implicit", solved with it by a Broyden iteration on the two numbers)
     bounds_update: str = "lagged"
     # implicit ratios: settled where they equal their end values to this fraction of their change
-    # over the increment (0: to BOUNDS_TOL, the fixed point itself)
+    # over the increment; where they do not settle, the increment with the closest ones is taken
+    # (0: to BOUNDS_TOL, the fixed point itself, and an increment whose ratios do not settle fails)
     bounds_tol: float = 0.2
     compiled: bool = True  # the compiled increment where it applies (False: always the general solver)
 
@@ -331,9 +332,14 @@ class Material:
                 best = (off, out, end)
         if self._bounds_settled(r, y, out, end - y0):
             return out, end - y0
-        # the ratios do not settle (near a fold the end state hangs on them too steeply): the
-        # increment solved with the ratios closest to their end values, as the lag would take it
-        return best[1], best[2] - y0
+        if self.numerics.bounds_tol > 0.0:
+            # the ratios do not settle (near a fold the end state hangs on them too steeply): the
+            # increment solved with the ratios closest to their end values, as the lag would take it
+            return best[1], best[2] - y0
+        raise IncrementFailure(  # the fixed point itself (bounds_tol = 0): a failure, cut back
+            f"the bounding and dilatancy ratios of the increment do not settle (alpha^b = {y[0]:.6g}, "
+            f"alpha^d = {y[1]:.6g}, off their end values by {np.max(np.abs(r) / np.abs(y)):.2e} after "
+            f"{it} iterations)", out[5])
 
     def _advance(self, state: State, deps: np.ndarray, control: Control | None):
         e = state.e
