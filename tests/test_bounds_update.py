@@ -82,6 +82,18 @@ def test_the_implicit_ratios_start_from_the_last_increments_change():
     np.testing.assert_array_equal(mat.predicted_bounds(fresh, deps, 0.8, 1.2), [0.8, 1.2])
 
 
+def _drained_both_ways(name: str, par: dict, e0: float) -> dict:
+    """A drained compression at 400 kPa to 20 % of a sweep set, lagged and implicit: {mode: result}."""
+    tests = [{"name": "d", "initial": {"p_kPa": 400.0, "e0": e0},
+              "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]
+    runs = {}
+    for mode in ("lagged", "implicit"):
+        cfg = C.config_from_dict({"sand": {"name": name, "source": "robustness sweep", "parameters": par},
+                                  "numerics": {"bounds_update": mode}, "tests": tests})
+        runs[mode] = run_test(cfg, cfg.tests[0])
+    return runs
+
+
 def _q_at(cfg_numerics: dict, eps_grid):
     cfg = C.load_config(C.REPO_SANDS.parent / "quickstart.yaml").updated_copy(numerics=cfg_numerics)
     res = run_test(cfg, cfg.tests[0])
@@ -114,13 +126,7 @@ def test_implicit_ratios_end_the_lag_oscillation_at_the_critical_state():
     spends its budget of increments before 15 %.  With the ratios implicit it completes."""
     par = dict(KARLSRUHE_20)
     e_c = par["e_ref"] * np.exp(-par["lambda"] * 4.0 ** par["xi"])
-    tests = [{"name": "d", "initial": {"p_kPa": 400.0, "e0": 0.85 * e_c},
-              "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]
-    runs = {}
-    for mode in ("lagged", "implicit"):
-        cfg = C.config_from_dict({"sand": {"name": "k20", "source": "robustness sweep", "parameters": par},
-                                  "numerics": {"bounds_update": mode}, "tests": tests})
-        runs[mode] = run_test(cfg, cfg.tests[0])
+    runs = _drained_both_ways("k20", par, 0.85 * e_c)
     lag, imp = runs["lagged"], runs["implicit"]
     assert lag.status == "failed" and "budget" in lag.reason
     dq = np.diff(lag.data["q_kPa"].to_numpy()[-200:])
@@ -147,14 +153,9 @@ def test_ratios_that_do_not_settle_take_the_closest_not_a_cut_back():
            "phi_c_deg": 39.80877992417972, "e_ref": 2.0795157596030416, "lambda": 0.2842420377583952,
            "xi": 0.13689167688279516, "n_b": 3.3606811607151292, "n_d": 3.2887549153002045,
            "A_d": 0.43489047789515906, "h": 7.161934913137645, "d50_mm": 1.3, "hardening_scale": "kn_over_fn"}
-    tests = [{"name": "d", "initial": {"p_kPa": 400.0, "e0": 1.2},
-              "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]
-    runs = {}
-    for mode in ("lagged", "implicit"):
-        cfg = C.config_from_dict({"sand": {"name": "h1", "source": "robustness sweep", "parameters": par},
-                                  "numerics": {"bounds_update": mode}, "tests": tests})
-        runs[mode] = run_test(cfg, cfg.tests[0])
-        assert runs[mode].status == "completed", runs[mode].reason
+    runs = _drained_both_ways("h1", par, 1.2)
+    for r in runs.values():
+        assert r.status == "completed", r.reason
     lag, imp = runs["lagged"].data, runs["implicit"].data
     assert len(imp) <= 1.5 * len(lag)
     assert imp["q_kPa"].max() == pytest.approx(lag["q_kPa"].max(), rel=0.02)
