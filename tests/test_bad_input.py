@@ -410,13 +410,16 @@ def test_calibrate_resume_without_checkpoint_leaves_no_folder(tmp_path, runner):
 @pytest.mark.slow
 def test_calibrate_unreachable_scheduler_leaves_no_folder(tmp_path, runner):
     pytest.importorskip("distributed")
+    import dask
     out = tmp_path / "cal"
-    res, wall = _invoke(runner, ["calibrate", REPO / "configs" / "calibrate_karlsruhe.yaml", "--out", out,
-                                 "--scheduler", "tcp://127.0.0.1:1", "--budget", "2"])
+    # Dask's connect timeout (30 s by default) shortened: the error path is the same, the wait is not
+    with dask.config.set({"distributed.comm.timeouts.connect": "3s"}):
+        res, wall = _invoke(runner, ["calibrate", REPO / "configs" / "calibrate_karlsruhe.yaml", "--out", out,
+                                     "--scheduler", "tcp://127.0.0.1:1", "--budget", "2"])
     assert res.exit_code == 2, res.output
     assert "--scheduler: cannot reach tcp://127.0.0.1:1" in res.stderr.splitlines()[-1]
     assert not out.exists()
-    assert wall < 90  # Dask's connect timeout is 30 s
+    assert wall < 30  # the 3 s connect timeout, and the start of the command
 
 
 # ------------------------------------------------------------------------ one folder, one run
