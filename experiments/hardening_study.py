@@ -61,6 +61,7 @@ CANDIDATES = {
     "per_d50": ("h_eff = h / d50", "-", "slip", 1.0 / KFS_D50),
     "chang_hicher": ("h_eff = h (k_r / f_n) |1 - alpha.s / alpha_b| / alpha_b", "-", "ch", 1.0),
     "sanisand_b0": ("h_eff = h (f_ref / f_n)^(1/2) / d50", "-", "sb0", 1.0),
+    "sanisand_reversal": ("h_eff = h (f_ref / f_n)^(1/2) / (d50 (alpha - alpha_in).s)", "-", "sbr", 1.0),
 }
 # per family: the reference candidate and its h box (lower, upper, start) on the Karlsruhe protocol
 FAMILIES = {
@@ -73,6 +74,9 @@ FAMILIES = {
     "ch": ("chang_hicher", (0.002, 20.0, 0.2)),
     # h_eff of the slip family's start at p = 200 kPa (f_n ~ 2 f_ref): 1400 / mm = h / (sqrt(2) d50)
     "sb0": ("sanisand_b0", (4.0, 2000.0, 280.0)),
+    # the square-root law over the distance since the last reversal: the sb0 start at a distance
+    # (alpha - alpha_in).s = 0.3 (about half the bound), h = 280 x 0.3; a box 500 wide as sb0's
+    "sbr": ("sanisand_reversal", (1.2, 600.0, 84.0)),
 }
 KARLSRUHE_FREE = """\
   kn0_N_per_mm: {lower: 5.0, upper: 1000.0, scale: log}

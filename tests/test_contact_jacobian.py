@@ -95,6 +95,8 @@ def _random_case(rng, pp, kind):
     else:  # degenerate secant: the end force equals the start (d(phi) = 0)
         fn = fn_a
     v = np.array([fn, al[0] + rng.uniform(-0.05, 0.05), al[1] + rng.uniform(-0.05, 0.05)])
+    if pp[C.HMODE] == C.HARDENING_SCALES["sanisand_reversal"]:  # the state carries alpha_in
+        x = np.r_[x, al + rng.uniform(-0.3, 0.3, 2)]
     cx = np.zeros(3)
     C._x_consts(pp, x, cx)
     return x, cx, d, v
@@ -121,12 +123,14 @@ def test_wedge_jacobian_matches_complex_step(mode, kind):
         assert _note("T", _rel(Ta, Tc, cd)) < RTOL
 
 
-def _states(rng, n, f_floor=None):
+def _states(rng, n, f_floor=None, reversal=False):
     fn = 10 ** rng.uniform(-2.0, -0.5, n)
     if f_floor is not None:  # just above the floor, pulled apart: returns that end below it
         fn = f_floor * rng.uniform(1.05, 3.0, n)
     al = rng.uniform(-0.5, 0.5, (n, 2))
     fr = fn[:, None] * (al + rng.uniform(-0.01, 0.01, (n, 2)))
+    if reversal:  # (alpha, alpha_in): alpha_in behind alpha along some directions, ahead along others
+        al = np.c_[al, al + rng.uniform(-0.3, 0.3, (n, 2))]
     scale = fn / 400.0  # ~ f_n / k_n: increments of the order of the elastic range
     dd = np.c_[rng.uniform(-1.0, 1.0, n) * scale, rng.uniform(-30.0, 30.0, (n, 2)) * scale[:, None]]
     return fn, fr, al, np.full(n, np.inf), dd
@@ -152,7 +156,7 @@ def test_integration_same_with_both_paths(mode):
     pc = dataclasses.replace(p, analytic=False)
     rng = np.random.default_rng(77 + mode)
     for floor in (None, p.f_floor):
-        fn, fr, al, f0, dd = _states(rng, 300, floor)
+        fn, fr, al, f0, dd = _states(rng, 300, floor, mode == C.HARDENING_SCALES["sanisand_reversal"])
         if floor is not None:
             dd[:, 0] = -np.abs(dd[:, 0]) * 0.5
         ra = C.integrate_with_tangent(p, fn, fr, al, f0, dd, AB, AD)

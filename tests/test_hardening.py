@@ -156,3 +156,87 @@ def test_m_kr_over_fn_gives_the_paper_hostun_dense_test_a_sand_like_peak():
             assert 0.015 <= ea[i] <= 0.08
             assert q[-1] < 0.95 * q[i]
     assert peaks["kn_over_fn"] < 0.005
+
+
+def _shear_path(scale, h, slips, al0):
+    """One contact at constant f_n sheared by the displacement increments `slips` along s
+    (signed); returns (f_r along s, alpha along s, alpha_in along s) after each."""
+    p = _params(scale, h)
+    fn, fr, al, f0 = np.array([FN]), np.zeros((1, 2)), np.array([al0], dtype=float), np.array([2 * FN])
+    out = []
+    for ds in slips:
+        fn, fr, al, f0, _, _ = integrate_with_tangent(p, fn, fr, al, f0, np.array([[0.0, ds, 0.0]]), AB, 0.0)
+        assert fn[0] == pytest.approx(FN, rel=1e-12)
+        out.append((fr[0, 0], al[0, 0], al[0, 2] if al.shape[1] > 2 else np.nan))
+    return np.array(out)
+
+
+def _distance_law(w, c):
+    """b x plastic slip of d w / d slip = b (c - w) / w from w = 0 (w: the distance travelled
+    by the back-ratio since the last reversal, c: the bound's distance from alpha_in):
+    b slip = -w - c ln(1 - w / c)."""
+    return -w - c * np.log1p(-w / c)
+
+
+def test_sanisand_reversal_against_closed_form_loading_and_after_a_reversal():
+    """h_eff = b / ((alpha - alpha_in).s), b = h (f_ref/f_n)^(1/2) / d50, at constant f_n:
+    d(alpha.s)/d slip = b (alpha_b - alpha.s) / (alpha.s - alpha_in.s).  From alpha = alpha_in = 0,
+    b slip = -x - alpha_b ln(1 - x/alpha_b) (x = alpha.s); after the slip reverses at x1,
+    alpha_in = x1 and along the new direction w = x1 - x obeys the same law with the bound at
+    c = alpha_b + x1 from alpha_in.  The plastic slip is the total slip less f_r / k_r's change."""
+    h = 30.0
+    b = h * math.sqrt(FREF / FN) / D50
+    kr = KRR * KN0 * (FN / FREF) ** NE
+    n = 4000
+    fwd = 0.25 / b  # to x1 ~ 0.7 alpha_b
+    steps = [fwd / n] * n + [-fwd / n] * (3 * n)
+    res = _shear_path("sanisand_reversal", h, steps, np.zeros(4))
+    fr, x, xin = res.T
+    slip = np.cumsum(steps)
+    # loading: alpha_in stays at 0
+    load = slip[:n]
+    plastic = load - fr[:n] / kr
+    on = plastic > 1e-3 / b
+    assert np.all(xin[:n] == 0.0)
+    assert np.max(np.abs(b * plastic[on] - _distance_law(x[:n][on], AB))) < 2e-2 * np.max(b * plastic[on])
+    x1 = x[n - 1]
+    assert 0.5 * AB < x1 < 0.9 * AB
+    # the reversal: alpha_in = x1 from the first plastic increment in the new direction
+    back = slice(n, 4 * n)
+    w = x1 - x[back]
+    plastic_b = (slip[n - 1] - slip[back]) - (fr[n - 1] - fr[back]) / kr
+    on = plastic_b > 1e-3 / b
+    assert np.allclose(xin[back][on], x1, rtol=0, atol=1e-15)
+    c = AB + x1
+    exact = _distance_law(w[on], c)
+    assert np.max(np.abs(b * plastic_b[on] - exact)) < 2e-2 * np.max(b * plastic_b[on])
+    assert x[-1] < -0.5 * AB  # on its way to the opposite bound
+    # without the memory (sanisand_b0, the same b at unit distance) the response is another curve
+    res0 = _shear_path("sanisand_b0", h, [fwd / n] * n, np.zeros(2))
+    assert np.max(np.abs(res0[:, 1] - x[:n])) > 0.05 * AB
+
+
+def test_sanisand_reversal_states_carry_alpha_in_across_a_strain_reversal():
+    """The material point of the reversal scale carries (alpha, alpha_in) per contact, alpha_in =
+    alpha at the start (the others carry alpha alone).  Sheared at constant volume and reversed:
+    a contact whose alpha_in moves on the way back moves it to its alpha at the reversal
+    (it unloads elastically, alpha unchanged, and re-yields the other way), exactly."""
+    from .conftest import HOSTUN
+    mat = Material.from_params(**{**HOSTUN, "hardening_scale": "sanisand_reversal", "h": 30.0})
+    sig0 = np.array([100.0, 100.0, 100.0, 0.0, 0.0, 0.0])
+    st = mat.initial_state(sig0, 0.6)
+    N = st.fn.size
+    assert st.al.shape == (N, 4)
+    np.testing.assert_array_equal(st.al[:, 2:], st.al[:, :2])
+    assert Material.from_params(**HOSTUN).initial_state(sig0, 0.6).al.shape == (N, 2)
+    de = 2e-5 * np.array([1.0, -0.5, -0.5, 0.0, 0.0, 0.0])
+    q = []
+    for k in range(200):
+        sig, st, _, _ = mat.update(st, de if k < 60 else -de)
+        q.append(sig[0] - sig[1])
+        if k == 59:
+            at_reversal = st.al.copy()
+    moved = np.any(st.al[:, 2:] != at_reversal[:, 2:], axis=1)
+    assert 0 < np.count_nonzero(moved)
+    np.testing.assert_array_equal(st.al[moved, 2:], at_reversal[moved, :2])
+    assert q[59] > 0 > q[-1]  # loaded in compression, then into extension

@@ -293,7 +293,7 @@ def model_contact_set(material, state) -> ContactSet:
     g = np.ones_like(fn)
     if pm.cap.enabled:
         g = np.clip(1.0 - (fn / np.asarray(state.fn0, dtype=float)) ** pm.cap.n, 0.0, None)
-    r = np.linalg.norm(fr / fn[:, None] - np.asarray(state.al, dtype=float), axis=1)
+    r = np.linalg.norm(fr / fn[:, None] - np.asarray(state.al, dtype=float)[:, :2], axis=1)
     sliding = r >= pm.m * np.sqrt(g) * (1.0 - 1e-6)
     return ContactSet(material.rule.n, np.asarray(material.wp, float), fn, ft, pm.d50_mm,
                       w_iso=np.asarray(material.rule.w, float), sliding=sliding)

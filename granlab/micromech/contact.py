@@ -77,7 +77,12 @@ HARDENING_SCALES = {
     "per_d50": 4,       # h_eff = h / d50                        [1/mm], h [-]
     "chang_hicher": 5,  # h_eff = h (k_r / f_n) |1 - alpha.s/alpha_b| / alpha_b  [1/mm], h [-]
     "sanisand_b0": 6,   # h_eff = h (f_ref / f_n)^(1/2) / d50       [1/mm], h [-]
+    "sanisand_reversal": 7,  # h_eff = h (f_ref / f_n)^(1/2) / (d50 <(alpha - alpha_in).s>)  [1/mm], h [-]
 }
+# the hardening scales that carry per contact the back-ratio alpha_in at the last load reversal:
+# their back-ratio array is (N, 4), (alpha, alpha_in); the others' (N, 2)
+REVERSAL_SCALES = frozenset({"sanisand_reversal"})
+REVERSAL_FLOOR = 1e-2  # the floor of the distance (alpha - alpha_in).s since the last reversal, in units of m
 # PHI_C, PHI_KFLOOR, PHI_FLOOR: constants of the normal law derived from the parameters
 # (c = (1 - n_e) k_n0 f_ref^-n_e, k_n(f_floor), phi(f_floor), c f_ref^n_e), computed once when packed
 # FLOWLIM: the contractancy limit (`_limited_flow`): the margin beta kept in the loading denominator, 0 = none
@@ -237,12 +242,14 @@ def _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, e):
 
 
 @_jit_inline
-def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
+def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2):
     """d alpha per unit multiplier (paper Eq. 5): h_eff r_ef (ab s - alpha), with k_n = kn
     at f_n = fn and q = r_ef s.  h_eff [1/mm] by the code in pp[HMODE] (HARDENING_SCALES):
     0 h; 1 h k_n/f_n; 2 h k_r/f_n; 3 h m k_r/f_n; 4 h/d50; 5 (Chang & Hicher's hyperbola)
     h (k_r/f_n) |1 - alpha.s/ab| / ab, whose rate along s is (h k_r/f_n)(1 - alpha.s/ab)^2;
-    6 (SANISAND's b0 ~ (p/p_at)^-1/2 per unit strain) h (f_ref/f_n)^(1/2) / d50."""
+    6 (SANISAND's b0 ~ (p/p_at)^-1/2 per unit strain) h (f_ref/f_n)^(1/2) / d50;
+    7 (SANISAND's b0 over the distance since the last reversal) 6 divided by
+    max((alpha - alpha_in).s, REVERSAL_FLOOR m), alpha_in = (ai1, ai2) (unused by the others)."""
     mode = pp[HMODE]
     if mode == 1.0:
         h_eff = pp[H] * kn / fn
@@ -256,12 +263,27 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab):
         h_eff = pp[H] / pp[L] + 0.0 * fn
     elif mode == 6.0:
         h_eff = pp[H] / pp[L] * (pp[FREF] / fn) ** 0.5
+    elif mode == 7.0:
+        dist = ((a1 - ai1) * q1 + (a2 - ai2) * q2) / r_ef
+        floor = REVERSAL_FLOOR * pp[M]
+        if dist.real < floor:
+            dist = floor + 0.0 * dist
+        h_eff = pp[H] / pp[L] * (pp[FREF] / fn) ** 0.5 / dist
     else:
         u = 1.0 - (a1 * q1 + a2 * q2) / (r_ef * ab)
         if u.real < 0.0:
             u = -u
         h_eff = pp[H] * pp[KRR] * kn / fn * u / ab
     return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
+
+
+@_jit_inline
+def _reversal_point(x):
+    """alpha_in of the contact state x: its entries 6 and 7 where x carries them (the kernel's
+    x, of 8 entries), else 0 (a state of 6 entries, for the scales that have no alpha_in)."""
+    if x.shape[0] > 6:
+        return x[6], x[7]
+    return 0.0 * x[0], 0.0 * x[0]
 
 
 @_jit_inline
@@ -388,7 +410,8 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
         r_ef = (q1 * q1 + q2 * q2) ** 0.5
         fr1 = fn * a1 + z1
         fr2 = fn * a2 + z2
-    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
+    ai1, ai2 = _reversal_point(x)
+    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2)
     Rn = _limited_flow(pp, _normal_flow(pp, a1, a2, q1, q2, r_ef, ad), fn, kn, kr, a1, a2, q1, q2, r_ef,
                        h1, h2)[0]
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
@@ -444,7 +467,7 @@ def _solve_small(A, B, n, k):
 @_jit_noref
 def _trial_tangent(pp, x, d, nin, T, xc, dc, oc):
     """T[:, k] = d(trial state)/d(input k), inputs (d_n, d_r, then x), by complex step.
-    xc (6,), dc (3,), oc (6,): complex work arrays."""
+    xc (8,), dc (3,), oc (7,): complex work arrays."""
     h = COMPLEX_STEP
     for i in range(6):
         xc[i] = x[i]
@@ -488,7 +511,7 @@ def _elastic_tangent(pp, x, d, nin, T, kn_t, ksec, dphi, wz):
     if nin == 3 and pp[ANALYTIC] != 0.0:
         _trial_tangent_closed(pp, d, kn_t, ksec, dphi, T)
     else:
-        _trial_tangent(pp, x, d, nin, T, wz[5:11], wz[11:14], wz[19:26])
+        _trial_tangent(pp, x, d, nin, T, wz[5:13], wz[13:16], wz[21:28])
 
 
 @_jit_noref
@@ -510,13 +533,13 @@ def _jacobian_v(pp, xc, cxc, dc, v, vc, ab, ad, Ec, oc, nu, J, Dov):
 
 # the quantities of one open-wedge evaluation that its derivatives reuse (`_wedge_eval`)
 (WK_FN, WK_A1, WK_A2, WK_KN, WK_DKN, WK_KR, WK_DKR, WK_W1, WK_W2, WK_Z1, WK_Z2, WK_RHO, WK_RHOS,
- WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE, WK_LIMITED) = _WK = range(22)
+ WK_RS, WK_LAM, WK_Q1, WK_Q2, WK_RN, WK_H1, WK_H2, WK_SCALE, WK_LIMITED, WK_AI1, WK_AI2) = _WK = range(24)
 N_WK = len(_WK)
 
 
 @_jit_inline
 def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rho, rho_s, rs, lam, q1, q2,
-                     Rn, h1, h2, scale_n, limited):
+                     Rn, h1, h2, scale_n, limited, ai1, ai2):
     """The derivative of an open-wedge evaluation (its quantities given) along direction k:
     v_k = (f_n, alpha)_k for k < 3, d_(k-3) = (d_n, d_r1, d_r2)_(k-3) for k >= 3.
     Returns (dE0, dE1, dE2, d f_r1, d f_r2).  The hardening map, whatever its scale, by one
@@ -539,7 +562,7 @@ def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rh
     dq2 = rs * (dz2 - z2 * drho / rho_s) / rho_s
     c1, c2 = _hardening(pp, complex(fn, h * dfn), complex(kn, h * (dkn * dfn)), complex(a1, h * da1),
                         complex(a2, h * da2), complex(q1, h * dq1), complex(q2, h * dq2),
-                        complex(r_ef, 0.0), ab)
+                        complex(r_ef, 0.0), ab, complex(ai1, 0.0), complex(ai2, 0.0))
     dh1 = c1.imag / h
     dh2 = c2.imag / h
     if limited:  # R_n = (1 - beta) num / den, num = k_r r + f_n s.h, den = (alpha.s + r) k_n, s = q/r
@@ -573,7 +596,8 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     f0 = x[5]
     rho, rho_s, rs, lam, q1, q2 = _wedge(pp, fn, f0, kr, z1, z2)
     r_ef = rs
-    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab)
+    ai1, ai2 = _reversal_point(x)
+    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2)
     Rn, limited = _limited_flow(pp, _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex), fn, kn, kr, a1, a2, q1,
                                 q2, r_ef, h1, h2)
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
@@ -593,7 +617,8 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     w2 = d[2] - expo * x[2] / fn_a
     for k in range(3):
         dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2,
-                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, limited)
+                                                     rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, limited,
+                                                     ai1, ai2)
         J[0, k] = dE0
         J[1, k] = dE1
         J[2, k] = dE2
@@ -608,6 +633,7 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     wk[WK_Z1], wk[WK_Z2], wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM] = z1, z2, rho, rho_s, rs, lam
     wk[WK_Q1], wk[WK_Q2], wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE] = q1, q2, Rn, h1, h2, scale_n
     wk[WK_LIMITED] = 1.0 if limited else 0.0
+    wk[WK_AI1], wk[WK_AI2] = ai1, ai2
 
 
 @_jit_noref
@@ -618,9 +644,11 @@ def _wedge_inputs(pp, wk, ab, B, Doi):
     kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
     rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
     Rn, h1, h2, scale_n, limited = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE], wk[WK_LIMITED] != 0.0
+    ai1, ai2 = wk[WK_AI1], wk[WK_AI2]
     for j in range(3):
         dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, j + 3, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1,
-                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, limited)
+                                                     z2, rho, rho_s, rs, lam, q1, q2, Rn, h1, h2, scale_n, limited,
+                                                     ai1, ai2)
         B[0, j] = -dE0
         B[1, j] = -dE1
         B[2, j] = -dE2
@@ -655,7 +683,7 @@ def _max_abs(E, n):
     return r
 
 
-N_WR, N_WZ = 30 + N_WK, 32  # sizes of the real and complex work vectors of `_substep`
+N_WR, N_WZ = 30 + N_WK, 34  # sizes of the real and complex work vectors of `_substep`
 
 
 @_jit
@@ -667,9 +695,10 @@ def _work():
 @_jit
 def _contact_work():
     """The work arrays of `_integrate_contacts`: those of `_substep` (`_work`) and
-    x, xo (6), d (3), T (6, 9), Tacc, Tn (6, 3), vz (N_V); allocated once per caller."""
+    x, xo (8: f_n, f_r, alpha, f_n0, alpha_in), d (3), T (6, 9), Tacc, Tn (6, 3), vz (N_V);
+    allocated once per caller."""
     wr, wm, wz = _work()
-    return (wr, wm, wz, np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((6, 9)), np.zeros((6, 3)),
+    return (wr, wm, wz, np.zeros(8), np.zeros(8), np.zeros(3), np.zeros((6, 9)), np.zeros((6, 3)),
             np.zeros((6, 3)), np.zeros(N_V))
 
 
@@ -702,9 +731,14 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         _elastic_tangent(pp, x, d, nin, T, kn_t, ksec_t, dphi_t, wz)
         vg[0] = 0.0
         return _OPEN if open_c else _ELASTIC
+    # a load reversal (SANISAND's test, (alpha - alpha_in).n < 0, with the trial's loading
+    # direction z): alpha_in becomes the committed alpha, in x itself (the end state keeps it)
+    if pp[HMODE] == 7.0 and x.shape[0] > 6 and (x[3] - x[6]) * z1 + (x[4] - x[7]) * z2 < 0.0:
+        x[6] = x[3]
+        x[7] = x[4]
     v, E, out, cx, vt, Et, wk = wr[0:5], wr[5:10], wr[10:17], wr[17:20], wr[20:25], wr[25:30], wr[30:]
     J, Dov, rhs, B, Doi = wm[0, :5, :5], wm[1, :6, :5], wm[2, :5, :1], wm[3, :5, :nin], wm[4, :6, :nin]
-    vc, xc, dc, Ec, oc, cxc, cxp = wz[0:5], wz[5:11], wz[11:14], wz[14:19], wz[19:26], wz[26:29], wz[29:32]
+    vc, xc, dc, Ec, oc, cxc, cxp = wz[0:5], wz[5:13], wz[13:16], wz[16:21], wz[21:28], wz[28:31], wz[31:34]
     # Newton on v, from the given start (the return of a nearby increment), else from the
     # trial normal force (or the committed one where the trial opens the contact: plastic
     # dilation may keep it closed) and the committed alpha
@@ -733,7 +767,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
     cx[0] = phi_a
     cx[1] = kn_a / x[0]
     cx[2] = pp[X] * ex
-    for i in range(6):
+    for i in range(x.shape[0]):
         xc[i] = x[i]
     for i in range(3):
         dc[i] = d[i]
@@ -924,10 +958,16 @@ def _integrate_contacts(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0,
     (`_contact_work`): what a caller that integrates many times calls."""
     wr, wm, wz, x, xo, d, T, Tacc, Tn, vz = work
     n_base = int(pp[SUBSTEPS])
+    # al (N, 4) = (alpha, alpha_in) for the scales with a reversal memory (REVERSAL_SCALES)
+    reversal = al.shape[1] >= 4 and o_al.shape[1] >= 4
+    x[6] = 0.0
+    x[7] = 0.0
     for a in range(fn.shape[0]):
         n_sub = n_base
         while True:
             x[0], x[1], x[2], x[3], x[4], x[5] = fn[a], fr[a, 0], fr[a, 1], al[a, 0], al[a, 1], fn0[a]
+            if reversal:
+                x[6], x[7] = al[a, 2], al[a, 3]
             if n_sub == 1:
                 vg = V[a]
             else:
@@ -942,6 +982,8 @@ def _integrate_contacts(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0,
         if st < 0:
             return a
         o_fn[a], o_fr[a, 0], o_fr[a, 1], o_al[a, 0], o_al[a, 1], o_f0[a] = x[0], x[1], x[2], x[3], x[4], x[5]
+        if reversal:
+            o_al[a, 2], o_al[a, 3] = x[6], x[7]
         for i in range(3):
             for k in range(3):
                 K[a, i, k] = Tacc[i, k]
@@ -972,7 +1014,8 @@ def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> 
     kn = _normal_law(pp, fn)[1]
     kr = pp[KRR] * kn
     q = m * s
-    h1, h2 = _hardening(pp, fn, kn, a[0], a[1], q[0], q[1], m, ab)
+    ai = x[6:8] if len(x) > 6 else np.zeros(2)
+    h1, h2 = _hardening(pp, fn, kn, a[0], a[1], q[0], q[1], m, ab, ai[0], ai[1])
     Rn = _limited_flow(pp, _normal_flow(pp, a[0], a[1], q[0], q[1], m, ad), fn, kn, kr, a[0], a[1], q[0], q[1],
                        m, h1, h2)[0]
     delta = kr * m - (a[0] * s[0] + a[1] * s[1] + m) * kn * Rn + fn * (s[0] * h1 + s[1] * h2)
@@ -1006,16 +1049,17 @@ def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad:
     pp = p.packed() if pp is None else pp
     fn = np.ascontiguousarray(fn, dtype=float)
     N = fn.shape[0]
-    o_fn, o_fr, o_al, o_f0 = np.empty(N), np.empty((N, 2)), np.empty((N, 2)), np.empty(N)
+    al = np.ascontiguousarray(al, dtype=float)
+    o_fn, o_fr, o_al, o_f0 = np.empty(N), np.empty((N, 2)), np.empty(al.shape), np.empty(N)
     K = np.empty((N, 3, 3))
     status = np.zeros(N, dtype=np.int64)
     V = np.zeros((N, N_V)) if start is None else np.array(start, dtype=float)
     n_split = np.zeros(N, dtype=np.int64)
-    bad = _integrate_all(pp, fn, np.ascontiguousarray(fr, dtype=float), np.ascontiguousarray(al, dtype=float),
+    bad = _integrate_all(pp, fn, np.ascontiguousarray(fr, dtype=float), al,
                          np.ascontiguousarray(fn0, dtype=float), np.ascontiguousarray(dd, dtype=float),
                          float(ab), float(ad), o_fn, o_fr, o_al, o_f0, K, status, V, n_split)
     if bad >= 0:
-        x = np.array([fn[bad], *np.asarray(fr, float)[bad], *np.asarray(al, float)[bad], np.asarray(fn0, float)[bad]])
+        x = np.array([fn[bad], *np.asarray(fr, float)[bad], *al[bad, :2], np.asarray(fn0, float)[bad], *al[bad, 2:]])
         ratio = loading_denominator(pp, x, float(ab), float(ad))
         limit = ""
         if ratio is not None and ratio <= LIMIT_POINT:

@@ -104,6 +104,7 @@ def softening_contacts(m: float, fn, fr, al, ab: float):
     (s = unit(f_r - f_n alpha)): their hardening h_eff (alpha^b s - alpha) then lowers the force
     ratio as they slip, they soften, and their plastic tangent has a negative determinant (its
     elastic one a positive).  Returns (indices, alpha.s / alpha^b of each)."""
+    al = al[:, :2]  # (alpha, alpha_in) for the scales with a reversal memory: alpha
     q = fr - fn[:, None] * al
     r = np.sqrt(np.einsum("ai,ai->a", q, q))
     on = r >= (1.0 - ON_SURFACE) * m * fn

@@ -25,7 +25,7 @@ from pydantic import ValidationError
 from ..parameters import Fabric, SandParameters
 from . import directions as dirs
 from . import fabric as fab
-from .contact import CONTRACTANCY_LIMITS, HARDENING_SCALES, ContactParams
+from .contact import CONTRACTANCY_LIMITS, HARDENING_SCALES, REVERSAL_SCALES, ContactParams
 from .critical_state import bounding_ratios, critical_void_ratio
 from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_coupling, macro_tangent,
                          solve_increment)
@@ -183,6 +183,8 @@ class Material:
             raise MaterialError("initial stress puts a contact in tension (f_n <= 0): "
                                 "the stress must be compressive in every contact direction")
         al = fr / fn[:, None]
+        if self.params.hardening_scale in REVERSAL_SCALES:  # alpha_in = alpha: loading starts here
+            al = np.hstack([al, al])
         fn0 = self.params.cap.ocr * fn if self.params.cap.enabled else np.full_like(fn, np.inf)
         N = fn.size
         return State(sig, e0, fn, fr, al, fn0, np.zeros((N, 3)), np.zeros(6), np.zeros((3 * N, 6)))
@@ -221,7 +223,7 @@ class Material:
             M, Nm, b, rw = _EYE6, _EYE6, _ZERO6, _ZERO6
         # the outputs: fresh arrays each call (the new state adopts them)
         dsig, dd, deps_o, fn, f0 = np.empty(6), np.empty((N, 3)), np.empty(6), np.empty(N), np.empty(N)
-        fr, al, K, W = np.empty((N, 2)), np.empty((N, 2)), np.empty((N, 3, 3)), np.empty((N, 3))
+        fr, al, K, W = np.empty((N, 2)), np.empty(state.al.shape), np.empty((N, 3, 3)), np.empty((N, 3))
         D, S, Lc = np.empty((6, 6)), np.empty((3 * N, 6)), np.empty((N, 3, 6))
         stats = np.zeros(4)
         try:

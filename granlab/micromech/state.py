@@ -21,7 +21,9 @@ class State:
     sigma : (6,) effective stress, Voigt (11, 22, 33, 23, 13, 12), compression positive
     e     : void ratio
     fn    : (N,) normal contact forces;  fr : (N, 2) tangential forces (local s, t)
-    al    : (N, 2) back-ratios alpha;    fn0 : (N,) cap sizes (cap off: unused)
+    al    : (N, 2) back-ratios alpha, or (N, 4) = (alpha, alpha_in) where the hardening scale
+            needs the back-ratio alpha_in at the last load reversal (contact.REVERSAL_SCALES)
+    fn0   : (N,) cap sizes (cap off: unused)
     dd_last, deps_last, S_last : the last converged increment (contact displacements,
         strain) and d(delta)/d(eps) there; used only to predict the next increment.
     dbounds_last : (2,) the change of (alpha^b, alpha^d) over the last increment where they
