@@ -433,15 +433,16 @@ def stage_report(out: Path, cands_other: list[str]) -> None:
     pf = out / "pressure.csv"
     if pf.exists():
         p = pd.read_csv(pf)
+        models = [m for m in p.model.unique() if m != "measured"] + ["measured"]  # the measurement last
         lines += ["", "## Pressure dependence (Karlsruhe, calibrated sets)", "",
                   "Strain to peak of the dense TMD16–25 and q(5 %)/q(20 %) of the loose TMD1–5 (measured to 20 %):", "",
-                  "| test | p0 [kPa] | e0 | " + " | ".join(p.model.unique()) + " |",
-                  "|---|---|---|" + "---|" * len(p.model.unique())]
+                  "| test | p0 [kPa] | e0 | " + " | ".join(models) + " |",
+                  "|---|---|---|" + "---|" * len(models)]
         for t in p.test.unique():
             g = p[p.test == t]
             key = "q5_over_q20" if int(t[3:]) <= 5 else "eps_peak"
             cells = []
-            for mname in p.model.unique():
+            for mname in models:
                 r = g[g.model == mname]
                 v = r[key].iloc[0] if len(r) and key in r and pd.notna(r[key].iloc[0]) else float("nan")
                 cells.append(f"{v:.2f}" if key == "q5_over_q20" else pct(v))
