@@ -3,7 +3,7 @@
 hardening dalpha = h_eff (alpha_b s - alpha) |d delta_r^p| scored on the same work.
 
     python experiments/hardening_study.py [--out docs/hardening_scale] [--workers N]
-        [--budget 360] [--stages table2,karlsruhe,pressure,other_sands,report]
+        [--budget 360] [--stages table2,undrained,karlsruhe,pressure,other_sands,report]
 
 Stages (each checkpointed under --out: a stage whose outputs exist is not redone; an
 interrupted calibration continues with granlab calibrate --resume):
@@ -11,6 +11,10 @@ interrupted calibration continues with granlab calibrate --resume):
 * table2: the paper's programmes configs/hostun_drained.yaml and configs/cambria_drained.yaml
   with Table 2 unchanged (only hardening_scale set): per test the peak, the strain at the
   onset of dilation, q(5 %)/q(20 %), q at 1 %, the largest contraction.
+* undrained: Table 2's Hostun set unchanged (only hardening_scale set), undrained, at p0 = 100 kPa
+  for a dense (e0 = 0.60, the quickstart's) and a loose (e0 = 0.85, configs/cyclic_undrained.yaml's)
+  sample: monotonic compression to 5 % (the lowest p and where) and stress-controlled cycles of
+  q = +-20 kPa (cyclic stress ratio q / (2 p0) = 0.1) to liquefaction or 20 cycles.
 * karlsruhe: a CMA-ES calibration per hardening family on the protocol of
   configs/calibrate_karlsruhe.yaml (same eight tests, objective, nine free parameters, start,
   seed 2026, population 12), the same budget for every family, h bounds adapted to the scale;
@@ -281,6 +285,43 @@ def stage_karlsruhe(out: Path, budget: int, workers: int) -> None:
         log(f"equivalence {cand} vs {ref}: {eq[cand]}")
 
 
+# --------------------------------------------------------------------- undrained (Table 2)
+UNDRAINED_STATES = {"dense": 0.60, "loose": 0.85}  # e0 of the Hostun samples at p0 = 100 kPa
+UNDRAINED_P0, UNDRAINED_AMPLITUDE, UNDRAINED_CYCLES = 100.0, 20.0, 20
+
+
+def stage_undrained(out: Path) -> None:
+    f = out / "undrained.csv"
+    old = pd.read_csv(f) if f.exists() else None
+    rows = [] if old is None else old.to_dict("records")
+    have = set() if old is None else set(old.candidate)
+    for cand in CANDIDATES:
+        if cand in have:
+            continue
+        sand = sand_dict("hostun", hardening_scale=cand)
+        for state, e0 in UNDRAINED_STATES.items():
+            ini = {"p_kPa": UNDRAINED_P0, "e0": e0}
+            mono = {"name": "monotonic", "initial": ini, "steps": [
+                {"kind": "triaxial", "drainage": "undrained", "until": {"eps_a": 0.05, "liquefaction": True}}]}
+            cyc = {"name": "cyclic", "initial": ini, "steps": [
+                {"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
+                 "amplitude_q_kPa": UNDRAINED_AMPLITUDE,
+                 "until": {"cycles": UNDRAINED_CYCLES, "liquefaction": True}}]}
+            cfg = C.config_from_dict({"sand": sand, "tests": [mono, cyc]})
+            rm, rc = (run_test(cfg, t) for t in cfg.tests)
+            dm, dc = rm.data, rc.data
+            i = int(np.argmin(dm["p_kPa"].to_numpy(float)))
+            rows.append(dict(candidate=cand, state=state, e0=e0, monotonic_status=rm.status,
+                             p_min_over_p0=float(dm["p_kPa"].iloc[i]) / UNDRAINED_P0,
+                             eps_a_at_p_min=float(dm["eps_a"].iloc[i]),
+                             q_end_kPa=float(dm["q_kPa"].iloc[-1]), eps_a_end=float(dm["eps_a"].iloc[-1]),
+                             cyclic_status=rc.status, cycles=int(dc["cycle"].max()),
+                             p_end_cyclic_over_p0=float(dc["p_kPa"].iloc[-1]) / UNDRAINED_P0,
+                             reason=(rm.reason + " | " + rc.reason)[:160]))
+        pd.DataFrame(rows).to_csv(f, index=False, float_format="%.5g")
+        log(f"undrained: {cand} done")
+
+
 # --------------------------------------------------------------------- pressure
 def measured_figures(path: Path) -> dict:
     exp, _ = load_experiment(path)
@@ -448,6 +489,28 @@ def stage_report(out: Path, cands_other: list[str]) -> None:
                 cells.append(f"{v:.2f}" if key == "q5_over_q20" else pct(v))
             lines.append(f"| {t} ({'q5/q20' if key == 'q5_over_q20' else 'ε_peak'}) | {g.p0_kPa.iloc[0]:.0f} | "
                          f"{g.e0.iloc[0]:.3f} | " + " | ".join(cells) + " |")
+    uf = out / "undrained.csv"
+    if uf.exists():
+        u = pd.read_csv(uf)
+        lines += ["", "## Undrained, Table 2's Hostun set unchanged (p0 = 100 kPa)", "",
+                  f"Monotonic compression to 5 %: the lowest p / p0 (and its ε_a); cycles of q = ±{UNDRAINED_AMPLITUDE:g} kPa "
+                  f"to liquefaction or {UNDRAINED_CYCLES} cycles: the cycles started and p / p0 at the end.", "",
+                  "| candidate | " + " | ".join(f"{s} (e0 = {e:.2f}): lowest p/p0 monotonic | cycles | p/p0 after"
+                                                for s, e in UNDRAINED_STATES.items()) + " |",
+                  "|---|" + "---|---|---|" * len(UNDRAINED_STATES)]
+        for cand in CANDIDATES:
+            g = u[u.candidate == cand]
+            if g.empty:
+                continue
+            cells = []
+            for state in UNDRAINED_STATES:
+                r = g[g.state == state].iloc[0]
+                liq = (" (liquefied)" if r.cyclic_status == "liquefied" else
+                       " (flows in extension: its strength there is below the amplitude)"
+                       if "strain limit" in str(r.reason) else "")
+                cells.append(f"{r.p_min_over_p0:.2f} at {100 * r.eps_a_at_p_min:.2f} % | {int(r.cycles)}{liq} | "
+                             f"{r.p_end_cyclic_over_p0:.2f}")
+            lines.append(f"| `{cand}` | " + " | ".join(cells) + " |")
     lines += ["", "## Other sands (calibrated)", "", "| sand | candidate | objective | evaluations | failed | best h |",
               "|---|---|---|---|---|---|"]
     for sand_key in OTHER:
@@ -537,13 +600,15 @@ def main(argv=None):
     ap.add_argument("--budget", type=int, default=360, help="evaluations per Karlsruhe calibration")
     ap.add_argument("--other-budget", type=int, default=144, help="evaluations per Toyoura / Dobrany calibration")
     ap.add_argument("--other", default="", help="candidates for Toyoura and Dobrany (default: the best two)")
-    ap.add_argument("--stages", default="table2,karlsruhe,pressure,other_sands,report")
+    ap.add_argument("--stages", default="table2,undrained,karlsruhe,pressure,other_sands,report")
     a = ap.parse_args(argv)
     out = a.out.resolve()
     (out / "runs").mkdir(parents=True, exist_ok=True)
     stages = a.stages.split(",")
     if "table2" in stages:
         stage_table2(out)
+    if "undrained" in stages:
+        stage_undrained(out)
     if "karlsruhe" in stages:
         stage_karlsruhe(out, a.budget, a.workers)
     if "pressure" in stages:
