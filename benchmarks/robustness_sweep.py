@@ -53,9 +53,7 @@ H_BOUNDS = {"kn_over_fn": (0.005, 50.0), "none": (20.0, 1e4),
             # per grain diameter of slip: the per-mm bounds times d50 = 0.14 mm
             "per_d50": (2.8, 1400.0),
             # per grain diameter at f_n = f_ref: the bounds of the hardening study's calibration of this scale
-            "sanisand_b0": (4.0, 2000.0),
-            # the square-root law over the distance since the last reversal: the study's box for it
-            "sanisand_reversal": (1.2, 600.0)}
+            "sanisand_b0": (4.0, 2000.0)}
 COLUMNS = ("scale", "design", "set", "path", "status", "reason_class", "reason", "wall_s", "increments",
            "rollbacks", "nan", "params")
 

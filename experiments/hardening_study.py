@@ -65,8 +65,18 @@ CANDIDATES = {
     "per_d50": ("h_eff = h / d50", "-", "slip", 1.0 / KFS_D50),
     "chang_hicher": ("h_eff = h (k_r / f_n) |1 - alpha.s / alpha_b| / alpha_b", "-", "ch", 1.0),
     "sanisand_b0": ("h_eff = h (f_ref / f_n)^(1/2) / d50", "-", "sb0", 1.0),
-    "sanisand_reversal": ("h_eff = h (f_ref / f_n)^(1/2) / (d50 (alpha - alpha_in).s)", "-", "sbr", 1.0),
+    # with the reversal memory (hardening_memory: reversal): h_eff of the scale over the distance
+    # w = <(alpha - alpha_in).s> travelled since the contact's last load reversal (SANISAND's whole form)
+    "kn_over_fn+reversal": ("h_eff = h k_n / (f_n w)", "-", "knr", 1.0),
+    "m_kr_over_fn+reversal": ("h_eff = h m k_r / (f_n w)", "-", "knr", M_DEFAULT * KFS_KRR),
+    "sanisand_b0+reversal": ("h_eff = h (f_ref / f_n)^(1/2) / (d50 w)", "-", "sbr", 1.0),
 }
+
+
+def cand_params(cand: str) -> dict:
+    """The sand parameters that make a candidate: its hardening scale, and its memory after '+'."""
+    scale, _, memory = cand.partition("+")
+    return {"hardening_scale": scale, "hardening_memory": memory or "none"}
 # per family: the reference candidate and its h box (lower, upper, start) on the Karlsruhe protocol
 FAMILIES = {
     # the protocol's start h = 0.1; box 1e4 wide as in configs/calibrate_karlsruhe.yaml (upper 20, not
@@ -80,7 +90,9 @@ FAMILIES = {
     "sb0": ("sanisand_b0", (4.0, 2000.0, 280.0)),
     # the square-root law over the distance since the last reversal: the sb0 start at a distance
     # (alpha - alpha_in).s = 0.3 (about half the bound), h = 280 x 0.3; a box 500 wide as sb0's
-    "sbr": ("sanisand_reversal", (1.2, 600.0, 84.0)),
+    "sbr": ("sanisand_b0+reversal", (1.2, 600.0, 84.0)),
+    # the ratio family over the distance: the kn start at a distance of 0.3, h = 0.1 x 0.3; kn's box
+    "knr": ("kn_over_fn+reversal", (0.0006, 6.0, 0.03)),
 }
 KARLSRUHE_FREE = """\
   kn0_N_per_mm: {lower: 5.0, upper: 1000.0, scale: log}
@@ -159,7 +171,7 @@ def stage_table2(out: Path) -> None:
             continue
         rows = []
         for prog, sand_name in (("hostun_drained", "hostun"), ("cambria_drained", "cambria")):
-            sand = sand_dict(sand_name, hardening_scale=cand)
+            sand = sand_dict(sand_name, **cand_params(cand))
             cfg, res = run_config(ROOT / "configs" / f"{prog}.yaml", sand)
             for name, (t, r) in res.items():
                 row = dict(programme=prog, test=name, omega_deg=t.omega_deg, p0_kPa=t.initial.p_kPa,
@@ -208,7 +220,7 @@ def write_calibration(out: Path, cand: str, budget: int) -> Path:
     d = out / "karlsruhe" / cand
     d.mkdir(parents=True, exist_ok=True)
     lo, hi, st = h_box(cand)
-    sand = sand_dict("karlsruhe_fine_sand", hardening_scale=cand, h=st)
+    sand = sand_dict("karlsruhe_fine_sand", **cand_params(cand), h=st)
     sand["name"] = f"Karlsruhe fine sand (start of the study, hardening_scale {cand})"
     (d / "start_sand.yaml").write_text(yaml.safe_dump(sand, sort_keys=False))
     rel = os.path.relpath(ROOT / "configs" / "karlsruhe_drained.yaml", d)
@@ -243,7 +255,7 @@ def rescaled_sand(best: Path, cand: str) -> dict:
     d = yaml.safe_load(best.read_text())
     ref = FAMILIES[CANDIDATES[cand][2]][0]
     d["parameters"]["h"] = float(d["parameters"]["h"]) * CANDIDATES[ref][3] / CANDIDATES[cand][3]
-    d["parameters"]["hardening_scale"] = cand
+    d["parameters"].update(cand_params(cand))
     d["name"] = d["name"] + f", rescaled to hardening_scale {cand}"
     return d
 
@@ -298,7 +310,7 @@ def stage_undrained(out: Path) -> None:
     for cand in CANDIDATES:
         if cand in have:
             continue
-        sand = sand_dict("hostun", hardening_scale=cand)
+        sand = sand_dict("hostun", **cand_params(cand))
         for state, e0 in UNDRAINED_STATES.items():
             ini = {"p_kPa": UNDRAINED_P0, "e0": e0}
             mono = {"name": "monotonic", "initial": ini, "steps": [

@@ -79,11 +79,14 @@ class SandParameters(_Strict):
     coordination: Coordination = Coordination()
     cap: Cap = Cap()
     hardening_scale: Literal["kn_over_fn", "none", "kr_over_fn", "m_kr_over_fn", "per_d50", "chang_hicher",
-                             "sanisand_b0", "sanisand_reversal"] = Field(
+                             "sanisand_b0"] = Field(
         "kn_over_fn", description="h_eff [1/mm] of Eq. 5: kn_over_fn h k_n/f_n, none h, kr_over_fn h k_r/f_n, m_kr_over_fn "
-        "h m k_r/f_n, per_d50 h/d50, chang_hicher h (k_r/f_n)|1 - alpha.s/alpha_b|/alpha_b, sanisand_b0 h (f_ref/f_n)^(1/2)/d50, "
-        "sanisand_reversal h (f_ref/f_n)^(1/2)/(d50 (alpha - alpha_in).s), alpha_in the back-ratio at the contact's "
-        "last load reversal (granlab choice; docs/model.md section 4.3)")
+        "h m k_r/f_n, per_d50 h/d50, chang_hicher h (k_r/f_n)|1 - alpha.s/alpha_b|/alpha_b, sanisand_b0 h (f_ref/f_n)^(1/2)/d50 "
+        "(granlab choice; docs/model.md section 4.3)")
+    hardening_memory: Literal["none", "reversal"] = Field(
+        "none", description="none: h_eff as its scale says; reversal: h_eff divided by the distance "
+        "max((alpha - alpha_in).s, 0.01 m) the back-ratio has travelled since the contact's last load reversal "
+        "(alpha_in; SANISAND's h = b0 / ((alpha - alpha_in):n); granlab choice, docs/model.md section 4.3)")
     contractancy_limit: Literal["loading_denominator", "none"] = Field(
         "loading_denominator", description="loading_denominator: Eq. 4's plastic compaction of a contact limited "
         "where it would cancel the contact's elastic slip stiffness (a snap-back of its force-slip law; the limit "

@@ -8,18 +8,19 @@ import numpy as np
 import pytest
 
 from granlab.micromech import Material
-from granlab.micromech.contact import HARDENING_SCALES, HMODE, ContactParams, integrate_with_tangent
+from granlab.micromech.contact import (HARDENING_MEMORIES, HARDENING_SCALES, HMODE, MEMORY, ContactParams,
+                                       integrate_with_tangent)
 
 KN0, NE, KRR, FREF, M, D50 = 40.0, 0.3, 0.4, 2e-3, 0.01, 0.2
 FN = 5e-3  # N, held constant (no normal flow: A_d = 0 and exp(-V r_ef) = 0)
 AB = 0.5  # alpha_b
 
 
-def _params(scale, h):
+def _params(scale, h, memory="none"):
     # V = 1e5: exp(-V m) underflows to 0, so with A_d = 0 the plastic normal flow is exactly zero
     return ContactParams(kn0=KN0, ne=NE, krR=KRR, f_ref=FREF, f_floor=1e-4 * FREF, m=M, A_d=0.0, h=h,
                          V=1e5, X=0.0, l=D50, hardening=HARDENING_SCALES[scale], contractancy_limit=0.0, cap=False, n_cap=20.0,
-                         rho_c=0.01, tol=1e-11, substeps=1)
+                         rho_c=0.01, tol=1e-11, substeps=1, memory=HARDENING_MEMORIES[memory])
 
 
 def _shear(scale, h, slip_total, n):
@@ -158,10 +159,10 @@ def test_m_kr_over_fn_gives_the_paper_hostun_dense_test_a_sand_like_peak():
     assert peaks["kn_over_fn"] < 0.005
 
 
-def _shear_path(scale, h, slips, al0):
+def _shear_path(scale, h, slips, al0, memory="none"):
     """One contact at constant f_n sheared by the displacement increments `slips` along s
     (signed); returns (f_r along s, alpha along s, alpha_in along s) after each."""
-    p = _params(scale, h)
+    p = _params(scale, h, memory)
     fn, fr, al, f0 = np.array([FN]), np.zeros((1, 2)), np.array([al0], dtype=float), np.array([2 * FN])
     out = []
     for ds in slips:
@@ -178,19 +179,20 @@ def _distance_law(w, c):
     return -w - c * np.log1p(-w / c)
 
 
-def test_sanisand_reversal_against_closed_form_loading_and_after_a_reversal():
-    """h_eff = b / ((alpha - alpha_in).s), b = h (f_ref/f_n)^(1/2) / d50, at constant f_n:
+@pytest.mark.parametrize("scale,h", [("sanisand_b0", 30.0), ("m_kr_over_fn", 30.0)])
+def test_reversal_memory_against_closed_form_loading_and_after_a_reversal(scale, h):
+    """With the reversal memory h_eff = b / ((alpha - alpha_in).s), b the scale's own h_eff
+    (computed here: h (f_ref/f_n)^(1/2) / d50, h m k_r / f_n), at constant f_n:
     d(alpha.s)/d slip = b (alpha_b - alpha.s) / (alpha.s - alpha_in.s).  From alpha = alpha_in = 0,
     b slip = -x - alpha_b ln(1 - x/alpha_b) (x = alpha.s); after the slip reverses at x1,
     alpha_in = x1 and along the new direction w = x1 - x obeys the same law with the bound at
     c = alpha_b + x1 from alpha_in.  The plastic slip is the total slip less f_r / k_r's change."""
-    h = 30.0
-    b = h * math.sqrt(FREF / FN) / D50
+    b = _h_eff(scale, h)
     kr = KRR * KN0 * (FN / FREF) ** NE
     n = 4000
     fwd = 0.25 / b  # to x1 ~ 0.7 alpha_b
     steps = [fwd / n] * n + [-fwd / n] * (3 * n)
-    res = _shear_path("sanisand_reversal", h, steps, np.zeros(4))
+    res = _shear_path(scale, h, steps, np.zeros(4), "reversal")
     fr, x, xin = res.T
     slip = np.cumsum(steps)
     # loading: alpha_in stays at 0
@@ -211,18 +213,20 @@ def test_sanisand_reversal_against_closed_form_loading_and_after_a_reversal():
     exact = _distance_law(w[on], c)
     assert np.max(np.abs(b * plastic_b[on] - exact)) < 2e-2 * np.max(b * plastic_b[on])
     assert x[-1] < -0.5 * AB  # on its way to the opposite bound
-    # without the memory (sanisand_b0, the same b at unit distance) the response is another curve
-    res0 = _shear_path("sanisand_b0", h, [fwd / n] * n, np.zeros(2))
+    # without the memory (the same b at unit distance) the response is another curve
+    res0 = _shear_path(scale, h, [fwd / n] * n, np.zeros(2))
     assert np.max(np.abs(res0[:, 1] - x[:n])) > 0.05 * AB
 
 
-def test_sanisand_reversal_states_carry_alpha_in_across_a_strain_reversal():
-    """The material point of the reversal scale carries (alpha, alpha_in) per contact, alpha_in =
-    alpha at the start (the others carry alpha alone).  Sheared at constant volume and reversed:
-    a contact whose alpha_in moves on the way back moves it to its alpha at the reversal
-    (it unloads elastically, alpha unchanged, and re-yields the other way), exactly."""
+def test_reversal_memory_states_carry_alpha_in_across_a_strain_reversal():
+    """With the reversal memory the material point carries (alpha, alpha_in) per contact, alpha_in =
+    alpha at the start (without it, alpha alone).  Sheared at constant volume and reversed:
+    at every increment, a contact whose alpha_in moves moves it to its alpha of the committed
+    state the increment started from (SANISAND's reversal: alpha_in := alpha), exactly, and
+    some do after the strain reverses."""
     from .conftest import HOSTUN
-    mat = Material.from_params(**{**HOSTUN, "hardening_scale": "sanisand_reversal", "h": 30.0})
+    mat = Material.from_params(**{**HOSTUN, "hardening_memory": "reversal"})
+    assert mat.packed[MEMORY] == 1.0
     sig0 = np.array([100.0, 100.0, 100.0, 0.0, 0.0, 0.0])
     st = mat.initial_state(sig0, 0.6)
     N = st.fn.size
@@ -230,13 +234,14 @@ def test_sanisand_reversal_states_carry_alpha_in_across_a_strain_reversal():
     np.testing.assert_array_equal(st.al[:, 2:], st.al[:, :2])
     assert Material.from_params(**HOSTUN).initial_state(sig0, 0.6).al.shape == (N, 2)
     de = 2e-5 * np.array([1.0, -0.5, -0.5, 0.0, 0.0, 0.0])
-    q = []
+    q, moved_after = [], 0
     for k in range(200):
+        prev = st
         sig, st, _, _ = mat.update(st, de if k < 60 else -de)
         q.append(sig[0] - sig[1])
-        if k == 59:
-            at_reversal = st.al.copy()
-    moved = np.any(st.al[:, 2:] != at_reversal[:, 2:], axis=1)
-    assert 0 < np.count_nonzero(moved)
-    np.testing.assert_array_equal(st.al[moved, 2:], at_reversal[moved, :2])
+        moved = np.any(st.al[:, 2:] != prev.al[:, 2:], axis=1)
+        np.testing.assert_array_equal(st.al[moved, 2:], prev.al[moved, :2])
+        if k >= 60:
+            moved_after += int(np.count_nonzero(moved))
+    assert moved_after > 0
     assert q[59] > 0 > q[-1]  # loaded in compression, then into extension

@@ -64,7 +64,7 @@ _jit_noref = _kernels.jit(cache=True, nogil=True, _nrt=False)
 
 # layout of the packed parameter vector
 (KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HMODE, CAP, NCAP, RHOC, TOL, SUBSTEPS,
- MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC, FLOWLIM) = _LAYOUT = range(24)
+ MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC, FLOWLIM, MEMORY) = _LAYOUT = range(25)
 N_PACKED = len(_LAYOUT)  # the length of ContactParams.packed()
 HSCALED = HMODE  # the slot's former name (then a flag: 1 = k_n/f_n, 0 = per mm)
 # HMODE: the hardening scale h_eff of Eq. 5 as an integer code (docs/model.md section 4.3,
@@ -77,11 +77,12 @@ HARDENING_SCALES = {
     "per_d50": 4,       # h_eff = h / d50                        [1/mm], h [-]
     "chang_hicher": 5,  # h_eff = h (k_r / f_n) |1 - alpha.s/alpha_b| / alpha_b  [1/mm], h [-]
     "sanisand_b0": 6,   # h_eff = h (f_ref / f_n)^(1/2) / d50       [1/mm], h [-]
-    "sanisand_reversal": 7,  # h_eff = h (f_ref / f_n)^(1/2) / (d50 <(alpha - alpha_in).s>)  [1/mm], h [-]
 }
-# the hardening scales that carry per contact the back-ratio alpha_in at the last load reversal:
-# their back-ratio array is (N, 4), (alpha, alpha_in); the others' (N, 2)
-REVERSAL_SCALES = frozenset({"sanisand_reversal"})
+# MEMORY: the hardening memory as an integer code: 0 none; 1 reversal, h_eff of the scale divided by
+# the distance <(alpha - alpha_in).s> the back-ratio has travelled since the contact's last load
+# reversal (SANISAND's h = b0 / ((alpha - alpha_in):n)); with it the back-ratio array of the state is
+# (N, 4), (alpha, alpha_in), else (N, 2)
+HARDENING_MEMORIES = {"none": 0, "reversal": 1}
 REVERSAL_FLOOR = 1e-2  # the floor of the distance (alpha - alpha_in).s since the last reversal, in units of m
 # PHI_C, PHI_KFLOOR, PHI_FLOOR: constants of the normal law derived from the parameters
 # (c = (1 - n_e) k_n0 f_ref^-n_e, k_n(f_floor), phi(f_floor), c f_ref^n_e), computed once when packed
@@ -118,6 +119,7 @@ class ContactParams:
     substeps: int  # equal sub-increments of one displacement increment
     max_iter: int = 60  # the kernel's own: local Newton iterations
     analytic: bool = True  # closed-form Jacobians where they exist (False: complex step throughout)
+    memory: int = 0  # the hardening memory, a code of HARDENING_MEMORIES (0: none)
 
     def packed(self) -> np.ndarray:
         """The parameters as the flat float vector of the compiled kernel (N_PACKED entries, with
@@ -128,7 +130,8 @@ class ContactParams:
                          self.h, self.V, self.X, self.l, float(int(self.hardening)), float(self.cap),
                          self.n_cap, self.rho_c, self.tol, float(max(1, int(self.substeps))),
                          float(self.max_iter), c, k_floor, self.f_floor ** (1.0 - self.ne) / c,
-                         c * self.f_ref ** self.ne, float(self.analytic), float(self.contractancy_limit)])
+                         c * self.f_ref ** self.ne, float(self.analytic), float(self.contractancy_limit),
+                         float(int(self.memory))])
 
 
 class ContactFailure(SimulationFailure):
@@ -247,9 +250,9 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2):
     at f_n = fn and q = r_ef s.  h_eff [1/mm] by the code in pp[HMODE] (HARDENING_SCALES):
     0 h; 1 h k_n/f_n; 2 h k_r/f_n; 3 h m k_r/f_n; 4 h/d50; 5 (Chang & Hicher's hyperbola)
     h (k_r/f_n) |1 - alpha.s/ab| / ab, whose rate along s is (h k_r/f_n)(1 - alpha.s/ab)^2;
-    6 (SANISAND's b0 ~ (p/p_at)^-1/2 per unit strain) h (f_ref/f_n)^(1/2) / d50;
-    7 (SANISAND's b0 over the distance since the last reversal) 6 divided by
-    max((alpha - alpha_in).s, REVERSAL_FLOOR m), alpha_in = (ai1, ai2) (unused by the others)."""
+    6 (SANISAND's b0 ~ (p/p_at)^-1/2 per unit strain) h (f_ref/f_n)^(1/2) / d50.  With the
+    reversal memory (pp[MEMORY] = 1) h_eff is divided by the distance since the last reversal,
+    max((alpha - alpha_in).s, REVERSAL_FLOOR m), alpha_in = (ai1, ai2) (unused without it)."""
     mode = pp[HMODE]
     if mode == 1.0:
         h_eff = pp[H] * kn / fn
@@ -263,17 +266,18 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2):
         h_eff = pp[H] / pp[L] + 0.0 * fn
     elif mode == 6.0:
         h_eff = pp[H] / pp[L] * (pp[FREF] / fn) ** 0.5
-    elif mode == 7.0:
-        dist = ((a1 - ai1) * q1 + (a2 - ai2) * q2) / r_ef
-        floor = REVERSAL_FLOOR * pp[M]
-        if dist.real < floor:
-            dist = floor + 0.0 * dist
-        h_eff = pp[H] / pp[L] * (pp[FREF] / fn) ** 0.5 / dist
     else:
         u = 1.0 - (a1 * q1 + a2 * q2) / (r_ef * ab)
         if u.real < 0.0:
             u = -u
         h_eff = pp[H] * pp[KRR] * kn / fn * u / ab
+    if pp[MEMORY] != 0.0:
+        # the distance <(alpha - alpha_in).s>, floored smoothly (C1): (<d>^2 + floor^2)^(1/2)
+        dist = ((a1 - ai1) * q1 + (a2 - ai2) * q2) / r_ef
+        if dist.real < 0.0:
+            dist = 0.0 * dist
+        floor = REVERSAL_FLOOR * pp[M]
+        h_eff = h_eff / (dist * dist + floor * floor) ** 0.5
     return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
 
 
@@ -733,7 +737,7 @@ def _substep(pp, x, d, ab, ad, xo, T, nin, vg, wr, wm, wz):
         return _OPEN if open_c else _ELASTIC
     # a load reversal (SANISAND's test, (alpha - alpha_in).n < 0, with the trial's loading
     # direction z): alpha_in becomes the committed alpha, in x itself (the end state keeps it)
-    if pp[HMODE] == 7.0 and x.shape[0] > 6 and (x[3] - x[6]) * z1 + (x[4] - x[7]) * z2 < 0.0:
+    if pp[MEMORY] != 0.0 and x.shape[0] > 6 and (x[3] - x[6]) * z1 + (x[4] - x[7]) * z2 < 0.0:
         x[6] = x[3]
         x[7] = x[4]
     v, E, out, cx, vt, Et, wk = wr[0:5], wr[5:10], wr[10:17], wr[17:20], wr[20:25], wr[25:30], wr[30:]
@@ -958,7 +962,7 @@ def _integrate_contacts(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0,
     (`_contact_work`): what a caller that integrates many times calls."""
     wr, wm, wz, x, xo, d, T, Tacc, Tn, vz = work
     n_base = int(pp[SUBSTEPS])
-    # al (N, 4) = (alpha, alpha_in) for the scales with a reversal memory (REVERSAL_SCALES)
+    # al (N, 4) = (alpha, alpha_in) with the reversal memory (HARDENING_MEMORIES)
     reversal = al.shape[1] >= 4 and o_al.shape[1] >= 4
     x[6] = 0.0
     x[7] = 0.0

@@ -166,7 +166,7 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
     de = deps.copy()
     cval, dc = c_of(cm, de[0] + de[1] + de[2])
     # work arrays: the accepted iterate (a_) and a trial (t_)
-    na = al.shape[1]  # 2, or 4 with the back-ratio at the last reversal (contact.REVERSAL_SCALES)
+    na = al.shape[1]  # 2, or 4 with the back-ratio at the last reversal (the reversal memory)
     a_fn, a_fr, a_al, a_f0 = np.empty(N), np.empty((N, 2)), np.empty((N, na)), np.empty(N)
     a_K = np.empty((N, 3, 3))
     t_fn, t_fr, t_al, t_f0 = np.empty(N), np.empty((N, 2)), np.empty((N, na)), np.empty(N)

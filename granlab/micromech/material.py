@@ -25,7 +25,7 @@ from pydantic import ValidationError
 from ..parameters import Fabric, SandParameters
 from . import directions as dirs
 from . import fabric as fab
-from .contact import CONTRACTANCY_LIMITS, HARDENING_SCALES, REVERSAL_SCALES, ContactParams
+from .contact import CONTRACTANCY_LIMITS, HARDENING_MEMORIES, HARDENING_SCALES, ContactParams
 from .critical_state import bounding_ratios, critical_void_ratio
 from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_coupling, macro_tangent,
                          solve_increment)
@@ -84,7 +84,7 @@ def contact_params(sp: SandParameters, numerics: Numerics) -> ContactParams:
         A_d=sp.A_d, h=sp.h, V=sp.V, X=sp.X, l=sp.d50_mm, hardening=HARDENING_SCALES[sp.hardening_scale],
         contractancy_limit=CONTRACTANCY_LIMITS[sp.contractancy_limit],
         cap=sp.cap.enabled, n_cap=sp.cap.n, rho_c=sp.cap.rho_c, tol=numerics.contact_tol,
-        substeps=numerics.contact_substeps)
+        substeps=numerics.contact_substeps, memory=HARDENING_MEMORIES[sp.hardening_memory])
 
 
 @dataclass(frozen=True)
@@ -183,7 +183,7 @@ class Material:
             raise MaterialError("initial stress puts a contact in tension (f_n <= 0): "
                                 "the stress must be compressive in every contact direction")
         al = fr / fn[:, None]
-        if self.params.hardening_scale in REVERSAL_SCALES:  # alpha_in = alpha: loading starts here
+        if self.params.hardening_memory == "reversal":  # alpha_in = alpha: loading starts here
             al = np.hstack([al, al])
         fn0 = self.params.cap.ocr * fn if self.params.cap.enabled else np.full_like(fn, np.inf)
         N = fn.size

@@ -22,7 +22,7 @@ class State:
     e     : void ratio
     fn    : (N,) normal contact forces;  fr : (N, 2) tangential forces (local s, t)
     al    : (N, 2) back-ratios alpha, or (N, 4) = (alpha, alpha_in) where the hardening scale
-            needs the back-ratio alpha_in at the last load reversal (contact.REVERSAL_SCALES)
+            has a reversal memory (alpha_in: the back-ratio at the last load reversal)
     fn0   : (N,) cap sizes (cap off: unused)
     dd_last, deps_last, S_last : the last converged increment (contact displacements,
         strain) and d(delta)/d(eps) there; used only to predict the next increment.
