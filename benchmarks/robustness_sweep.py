@@ -53,7 +53,18 @@ H_BOUNDS = {"kn_over_fn": (0.005, 50.0), "none": (20.0, 1e4),
             # per grain diameter of slip: the per-mm bounds times d50 = 0.14 mm
             "per_d50": (2.8, 1400.0),
             # per grain diameter at f_n = f_ref: the bounds of the hardening study's calibration of this scale
-            "sanisand_b0": (4.0, 2000.0)}
+            "sanisand_b0": (4.0, 2000.0),
+            # with the reversal memory ('+reversal': hardening_memory reversal): h_eff over the distance
+            # travelled since the last reversal, about 0.3 where it matters; the scale's bounds x 0.3
+            # (sanisand_b0+reversal: the hardening study's box)
+            "kn_over_fn+reversal": (0.0015, 15.0), "m_kr_over_fn+reversal": (0.6, 3000.0),
+            "sanisand_b0+reversal": (1.2, 600.0)}
+
+
+def scale_params(scale: str) -> dict:
+    """The sand parameters of a sweep scale: its hardening scale, and its memory after '+'."""
+    name, _, memory = scale.partition("+")
+    return {"hardening_scale": name, "hardening_memory": memory or "none"}
 COLUMNS = ("scale", "design", "set", "path", "status", "reason_class", "reason", "wall_s", "increments",
            "rollbacks", "nan", "params")
 
@@ -122,7 +133,7 @@ def design(n_sets: int, scale: str, seed: int) -> list[tuple[str, int, dict]]:
             lo, hi, log = ((h_lo, h_hi, True) if name == "h" else
                            (free[name]["lower"], free[name]["upper"], free[name].get("scale") == "log"))
             par[name] = float(math.exp(math.log(lo) + x * (math.log(hi) - math.log(lo))) if log else lo + x * (hi - lo))
-        par["hardening_scale"] = scale
+        par.update(scale_params(scale))
         out.append(("karlsruhe", i, par))
     # Table 2 sets: x/3 .. 3x per parameter, h around the set's own value for kn_over_fn,
     # over the scale's bounds otherwise
@@ -141,7 +152,7 @@ def design(n_sets: int, scale: str, seed: int) -> list[tuple[str, int, dict]]:
                 par["h"] = float(base["h"] * 3.0 ** (2 * row[-1] - 1))
             else:
                 par["h"] = float(math.exp(math.log(h_lo) + row[-1] * (math.log(h_hi) - math.log(h_lo))))
-            par["hardening_scale"] = scale
+            par.update(scale_params(scale))
             out.append((sand, i, par))
     return out
 

@@ -143,9 +143,15 @@ def _sweep_module():
 
 
 def test_the_sweep_covers_every_hardening_scale():
-    from granlab.micromech.contact import HARDENING_SCALES
+    """Every hardening scale without memory, and every memory the project offers on at least one
+    scale ('<scale>+<memory>' names a valid pair)."""
+    from granlab.micromech.contact import HARDENING_MEMORIES, HARDENING_SCALES
 
-    assert set(_sweep_module().H_BOUNDS) == set(HARDENING_SCALES)
+    sw = _sweep_module()
+    pairs = [sw.scale_params(k) for k in sw.H_BOUNDS]
+    assert {p["hardening_scale"] for p in pairs if p["hardening_memory"] == "none"} == set(HARDENING_SCALES)
+    assert {p["hardening_memory"] for p in pairs} == set(HARDENING_MEMORIES)
+    assert all(p["hardening_scale"] in HARDENING_SCALES for p in pairs)
 
 
 def test_the_sweep_draws_h_inside_the_schema():
