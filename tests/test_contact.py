@@ -119,5 +119,6 @@ def test_packed_vector_has_the_kernel_length():
     every slot of the layout is packed, no more."""
     pp = _params().packed()
     assert pp.shape == (C.N_PACKED,)
-    assert C.FLOWLIM == C.N_PACKED - 1
+    assert C.MEMORY == C.N_PACKED - 1
     assert pp[C.FLOWLIM] == _params().contractancy_limit
+    assert pp[C.MEMORY] == _params().memory == 0
