@@ -7,7 +7,9 @@
   to the largest axial strain measured;
 - configs/karlsruhe_drained_all.yaml: the drained tests TMD1-25, p0 and e0 of the first
   measured row, to 20 % axial strain (as configs/karlsruhe_drained.yaml, the eight of the
-  calibration).
+  calibration);
+- configs/karlsruhe_drained_undrained.yaml: both sets in one (a calibration on drained and
+  undrained tests together).
 The reserved TMU-MT-AP series is not used.
 
     python experiments/karlsruhe_configs.py
@@ -27,6 +29,12 @@ HEADER_D = """\
 # eight of these used for calibration.
 # Written by experiments/karlsruhe_configs.py; sand: the calibration on TMD2, 5, 7, 10, 17, 20,
 # 22, 25 (configs/sands/karlsruhe_fine_sand_calibrated.yaml, docs/calibration_karlsruhe.md).
+"""
+
+HEADER_DU = """\
+# Karlsruhe fine sand, drained TMD1-25 and undrained TMU1-12 together (the two configs below in
+# one): the run config of a calibration on drained and undrained tests (undrained_curves).
+# Written by experiments/karlsruhe_configs.py.
 """
 
 HEADER = """\
@@ -53,6 +61,7 @@ def main():
                        "direction": "extension" if ext else "compression",
                        "until": {"eps_a": round(end, 4), "liquefaction": True}}],
             "experiment": {"path": f"../experiments/karlsruhe_fine_sand/{name}.csv"}})
+    undrained = tests
     cfg = {"title": "Karlsruhe fine sand, undrained triaxial TMU1-12 against the measurements",
            "sand": "karlsruhe_fine_sand_calibrated",
            "numerics": {"rule": "bazant_oh_37"},
@@ -74,6 +83,12 @@ def main():
            "sand": "karlsruhe_fine_sand_calibrated", "numerics": {"rule": "bazant_oh_37"}, "tests": tests}
     out = ROOT / "configs" / "karlsruhe_drained_all.yaml"
     out.write_text(HEADER_D + yaml.safe_dump(cfg, sort_keys=False))
+    print(f"wrote {out}")
+    cfg = {"title": "Karlsruhe fine sand, drained TMD1-25 and undrained TMU1-12 against the measurements",
+           "sand": "karlsruhe_fine_sand_calibrated", "numerics": {"rule": "bazant_oh_37"},
+           "tests": tests + undrained}
+    out = ROOT / "configs" / "karlsruhe_drained_undrained.yaml"
+    out.write_text(HEADER_DU + yaml.safe_dump(cfg, sort_keys=False))
     print(f"wrote {out}")
 
 

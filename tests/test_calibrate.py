@@ -336,3 +336,41 @@ def test_failure_summary_counts_reasons_without_numbers():
     assert text.startswith("3 of 9 evaluations failed (33.3 %)")
     assert "2 x material point: no descent (residual #) after # cut-backs" in text
     assert "1 x invalid parameter set: e# above the limit" in text
+
+
+# ------------------------------------------------------------------ drained and undrained together
+def _mixed_calibration(tmp_path: Path, undrained_curves=None) -> Path:
+    text = (f"run_config: {REPO / 'configs' / 'karlsruhe_drained_undrained.yaml'}\n"
+            f"sand: {REPO / 'configs' / 'sands' / 'karlsruhe_fine_sand_calibrated.yaml'}\n"
+            "tests: [TMD2, TMU3]\n"
+            "parameters:\n  phi_c_deg: {lower: 26.0, upper: 38.0}\n  A_d: {lower: 0.05, upper: 5.0, scale: log}\n"
+            "curves: {q_kPa: 1.0, eps_v: 1.0}\n"
+            + (f"undrained_curves: {undrained_curves}\n" if undrained_curves else "")
+            + "numerics: {rule: bazant_oh_21}\noptimizer: {population: 4, budget: 4, seed: 1}\n")
+    f = tmp_path / "mixed.yaml"
+    f.write_text(text)
+    return f
+
+
+def test_undrained_curves_score_the_undrained_tests(tmp_path):
+    """A calibration on a drained and an undrained test: without undrained_curves the undrained
+    test must measure eps_v (it does not: a one-line error naming the field); with
+    undrained_curves {q_kPa: 1, p_kPa: 3} the undrained test is scored on q and p with those
+    weights and the drained one on curves, each equal to the NRMSE computed here from the run
+    and the measurement (granlab.analysis.compare)."""
+    from granlab.analysis.compare import configured_end, curve_errors
+    with pytest.raises(C.ConfigError, match=r"curves\.eps_v: the experiment of test 'TMU3' has no eps_v"):
+        load_calibration(_mixed_calibration(tmp_path))
+    prob = load_calibration(_mixed_calibration(tmp_path, "{q_kPa: 1.0, p_kPa: 3.0}"))
+    res = OBJ.evaluate(prob, np.array([p.to_unit(p.start) for p in prob.params]))
+    assert res["status"] == OBJ.OK, res["reason"]
+    expected = {}
+    for t in prob.base.tests:
+        if t.name not in ("TMD2", "TMU3"):
+            continue
+        r = run_test(prob.base, t)
+        w = {"q_kPa": 1.0, "p_kPa": 3.0} if t.name == "TMU3" else {"q_kPa": 1.0, "eps_v": 1.0}
+        e = curve_errors(r.data, prob.experiments[t.name], list(w), configured_end(t), r.completed)
+        expected[t.name] = sum(w[c] * e[c][0] for c in w) / sum(w.values())
+    assert res["per_test"] == pytest.approx(expected, rel=1e-12)
+    assert res["objective"] == pytest.approx(np.mean(list(expected.values())), rel=1e-12)

@@ -29,7 +29,7 @@ import numpy as np
 from .. import config as C
 from ..analysis.compare import configured_end, curve_errors
 from ..driver import run_test
-from .schema import Problem
+from .schema import Problem, curves_of
 
 OK, FAILED = "ok", "failed"
 
@@ -56,18 +56,23 @@ def config_with(problem: Problem, values: dict[str, float]) -> C.Config:
     return problem.base.updated_copy(f"{problem.path} (candidate)", sand=sand_with(problem, values))
 
 
-def combine(per_curve: dict[str, dict[str, tuple[float, int]]], weights: dict[str, float], form: str) -> tuple[float, dict]:
-    """(objective, per-test values) from test -> curve -> (NRMSE, N)."""
+def combine(per_curve: dict[str, dict[str, tuple[float, int]]], weights: dict[str, float], form: str,
+            test_weights: dict[str, dict[str, float]] | None = None) -> tuple[float, dict]:
+    """(objective, per-test values) from test -> curve -> (NRMSE, N); test_weights: a test's own
+    curve weights where they differ from `weights` (undrained_curves)."""
     per_test = {}
+    tw = test_weights or {}
     if form == "mean_nrmse":
         for t, cv in per_curve.items():
-            wsum = sum(weights[c] for c in cv)
-            per_test[t] = sum(weights[c] * e for c, (e, _) in cv.items()) / wsum
+            w = tw.get(t, weights)
+            wsum = sum(w[c] for c in cv)
+            per_test[t] = sum(w[c] * e for c, (e, _) in cv.items()) / wsum
         return float(np.mean(list(per_test.values()))), per_test
     if form == "paper":
         total = 0.0
         for t, cv in per_curve.items():
-            s = sum(weights[c] * n * e * e for c, (e, n) in cv.items())
+            w = tw.get(t, weights)
+            s = sum(w[c] * n * e * e for c, (e, n) in cv.items())
             per_test[t] = math.sqrt(s)
             total += s
         return math.sqrt(total), per_test
@@ -81,6 +86,7 @@ def evaluate(problem: Problem, u) -> dict:
     u = np.asarray(u, float)
     spec = problem.spec
     weights = {c: w for c, w in spec.curves.items() if w > 0}
+    test_weights: dict = {}
     per_curve: dict = {}
     reason = ""
     try:
@@ -90,7 +96,9 @@ def evaluate(problem: Problem, u) -> dict:
             if not res.completed:
                 reason = f"{test.name}: {res.status}: {res.reason}"
                 break
-            errs = curve_errors(res.data, problem.experiments[test.name], weights, configured_end(test), res.completed)
+            test_weights[test.name] = curves_of(spec, test)
+            errs = curve_errors(res.data, problem.experiments[test.name], test_weights[test.name], configured_end(test),
+                                res.completed)
             missing = [c for c, (e, _) in errs.items() if e is None or not math.isfinite(e)]
             if missing:
                 reason = f"{test.name}: no common axial-strain range with the measurement for {', '.join(missing)}"
@@ -102,11 +110,11 @@ def evaluate(problem: Problem, u) -> dict:
         tb = traceback.extract_tb(exc.__traceback__)[-1]
         reason = f"{type(exc).__name__}: {exc} (at {tb.filename.rsplit('/', 1)[-1]}:{tb.lineno})"
     if not reason:
-        obj, per_test = combine(per_curve, weights, spec.objective)
+        obj, per_test = combine(per_curve, weights, spec.objective, test_weights)
         if math.isfinite(obj):
             return dict(objective=obj, per_test=per_test, status=OK, reason="", time_s=time.perf_counter() - t0)
         reason = f"objective not finite ({obj})"
     pen = float(spec.penalty + np.linalg.norm(u - start_unit(problem)))
-    per_test = {t: combine({t: cv}, weights, spec.objective)[0] for t, cv in per_curve.items()}
+    per_test = {t: combine({t: cv}, weights, spec.objective, test_weights)[0] for t, cv in per_curve.items()}
     return dict(objective=pen, per_test=per_test, status=FAILED, reason=reason.replace("\n", " "),
                 time_s=time.perf_counter() - t0)

@@ -92,7 +92,9 @@ def write_best_sand(problem: Problem, row: dict, out: Path, state_line: str) -> 
         f"# started from {problem.sand_path} ({start});",
         f"# freed: {', '.join(f'{p.name} in [{p.lower:g}, {p.upper:g}] ({p.scale})' for p in problem.params)};",
         f"# best: {best}; objective ({problem.spec.objective}, curves "
-        f"{', '.join(f'{c}: {w:g}' for c, w in problem.spec.curves.items())}) = {row['objective']:.6g}",
+        f"{', '.join(f'{c}: {w:g}' for c, w in problem.spec.curves.items())}"
+        + (f"; undrained {', '.join(f'{c}: {w:g}' for c, w in problem.spec.undrained_curves.items())}"
+           if problem.spec.undrained_curves is not None else "") + f") = {row['objective']:.6g}",
         f"# at generation {row['generation']}, candidate {row['index']}; {state_line}",
         f"# tests: {', '.join(problem.test_names)} (run config {problem.spec.run_config});",
         f"# numerics of the calibration: rule {problem.base.numerics.rule}, d_eps {problem.base.numerics.d_eps:g}",
@@ -132,7 +134,8 @@ def write_best_fit(problem: Problem, row: dict, out: Path, pdf: bool = False) ->
     values = {p.name: float(row[p.name]) for p in problem.params}
     fit = out / "best_fit"
     fit.mkdir(parents=True, exist_ok=True)
-    prog = run_programme(config_with(problem, values), out=fit, curves=list(problem.spec.curves),
+    curves = list(dict.fromkeys([*problem.spec.curves, *(problem.spec.undrained_curves or {})]))
+    prog = run_programme(config_with(problem, values), out=fit, curves=curves,
                          experiments=problem.experiments,
                          extra={"calibration": {"config": problem.path, "objective": row["objective"],
                                                 "parameters": values}})

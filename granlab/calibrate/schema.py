@@ -79,6 +79,9 @@ class CalibrationConfig(_Strict):
     parameters: dict[str, ParameterSpec] = Field(min_length=2, description="free sand parameters (at least 2) with bounds")
     curves: dict[str, float] = Field(default_factory=lambda: {"q_kPa": 1.0, "eps_v": 1.0},
                                      description="curve -> weight >= 0; curves: q_kPa, sigma_ratio, eps_v, e, p_kPa, u_kPa")
+    undrained_curves: dict[str, float] | None = Field(
+        None, description="curve -> weight >= 0 for the tests with an undrained step (default: curves), "
+                          "e.g. {q_kPa: 1.0, p_kPa: 1.0}: a calibration on drained and undrained tests together")
     objective: Literal["mean_nrmse", "paper"] = Field(
         "mean_nrmse", description="mean_nrmse (mean over tests of the weighted mean NRMSE) or paper "
                                   "(sqrt of the weighted sum of squared normalised differences)")
@@ -218,18 +221,33 @@ def _free_parameter(name: str, ps: ParameterSpec, src: str, sand_values: dict, s
 
 
 def _curve_problems(spec: CalibrationConfig, src: str) -> list[str]:
-    """One line per unknown curve or bad weight, or for no weight > 0."""
+    """One line per unknown curve or bad weight, or for no weight > 0 (curves, undrained_curves)."""
     errors = []
-    for cname, w in spec.curves.items():
-        if cname not in CURVES:
-            errors.append(f"{src}: curves.{cname}: unknown curve; allowed: {', '.join(CURVES)}")
-        elif not (math.isfinite(w) and w >= 0):
-            errors.append(f"{src}: curves.{cname}: weight {w:g}; allowed: [0, inf)")
-    if spec.curves and sum(w for w in spec.curves.values() if math.isfinite(w) and w > 0) <= 0:
-        errors.append(f"{src}: curves: every weight is zero; allowed: at least one weight > 0")
-    if not spec.curves:
-        errors.append(f"{src}: curves: empty; allowed: one or more of {', '.join(CURVES)} with weights")
+    for field, curves in (("curves", spec.curves), ("undrained_curves", spec.undrained_curves)):
+        if curves is None:
+            continue
+        for cname, w in curves.items():
+            if cname not in CURVES:
+                errors.append(f"{src}: {field}.{cname}: unknown curve; allowed: {', '.join(CURVES)}")
+            elif not (math.isfinite(w) and w >= 0):
+                errors.append(f"{src}: {field}.{cname}: weight {w:g}; allowed: [0, inf)")
+        if curves and sum(w for w in curves.values() if math.isfinite(w) and w > 0) <= 0:
+            errors.append(f"{src}: {field}: every weight is zero; allowed: at least one weight > 0")
+        if not curves:
+            errors.append(f"{src}: {field}: empty; allowed: one or more of {', '.join(CURVES)} with weights")
     return errors
+
+
+def _curves_field(spec: CalibrationConfig, test) -> str:
+    """The config field whose curves score a test: undrained_curves for a test with an undrained step
+    where the config gives them, else curves."""
+    undrained = any(getattr(s, "drainage", "drained") == "undrained" for s in test.steps)
+    return "undrained_curves" if undrained and spec.undrained_curves is not None else "curves"
+
+
+def curves_of(spec: CalibrationConfig, test) -> dict[str, float]:
+    """The weighted curves (weight > 0) a test is scored on (`_curves_field`)."""
+    return {c: w for c, w in getattr(spec, _curves_field(spec, test)).items() if w > 0}
 
 
 def _chosen_tests(spec: CalibrationConfig, src: str, run_cfg: C.Config, rc_path: Path, errors: list[str]) -> list:
@@ -261,8 +279,9 @@ def _measurements(spec: CalibrationConfig, src: str, run_cfg: C.Config, chosen: 
     from ..experiments import load_experiment
 
     experiments: dict[str, pd.DataFrame] = {}
-    wanted = [c for c, w in spec.curves.items() if c in CURVES and w > 0]
     for t in chosen:
+        wanted = [c for c in curves_of(spec, t) if c in CURVES]
+        field = _curves_field(spec, t)
         if any(s.kind == "cyclic_triaxial" for s in t.steps):
             errors.append(f"{src}: tests: test {t.name!r} is cyclic; allowed: monotonic tests (curves single-valued "
                           f"in eps_a)")
@@ -272,7 +291,7 @@ def _measurements(spec: CalibrationConfig, src: str, run_cfg: C.Config, chosen: 
         for c in wanted:
             if c not in df:
                 have = [k for k in CURVES if k in df]
-                errors.append(f"{src}: curves.{c}: the experiment of test {t.name!r} has no {c}; allowed: "
+                errors.append(f"{src}: {field}.{c}: the experiment of test {t.name!r} has no {c}; allowed: "
                               f"{', '.join(have) or 'none'}")
         experiments[t.name] = df
     return experiments
