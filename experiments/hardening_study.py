@@ -3,7 +3,7 @@
 hardening dalpha = h_eff (alpha_b s - alpha) |d delta_r^p| scored on the same work.
 
     python experiments/hardening_study.py [--out docs/hardening_scale] [--workers N]
-        [--budget 360] [--stages table2,undrained,karlsruhe,pressure,other_sands,report]
+        [--budget 360] [--stages table2,undrained,karlsruhe,karlsruhe_mixed,pressure,other_sands,report]
 
 Stages (each checkpointed under --out: a stage whose outputs exist is not redone; an
 interrupted calibration continues with granlab calibrate --resume):
@@ -22,6 +22,8 @@ interrupted calibration continues with granlab calibrate --resume):
   family's reference only by a constant factor of h (k_r = k_rR k_n; d50 fixed) have the same
   calibration with h rescaled (same normalised box, so the same CMA-ES history); the study
   checks that by evaluating the rescaled best set on the eight tests.
+* karlsruhe_mixed: the second protocol for three families (kn, knr, slip): the eight drained tests
+  and one undrained test (TMU3, scored on q and p), the same budget and seed; the same validation.
 * pressure: strain to peak of TMD16-25 and q(5 %)/q(20 %) of TMD1-5, measured and modelled.
 * other_sands: for the candidates named by --other (default: the two best on Karlsruhe), a
   calibration on Toyoura (Verdugo & Ishihara 1996, VI_TMD1-6) and on Dobrany (CID1-3).
@@ -216,20 +218,32 @@ def table2_summary(df: pd.DataFrame) -> dict:
 
 
 # --------------------------------------------------------------------- karlsruhe
-def write_calibration(out: Path, cand: str, budget: int) -> Path:
-    d = out / "karlsruhe" / cand
+MIXED_TEST = "TMU3"  # the undrained test of the second protocol (p0 = 300 kPa, e0 = 0.822: the middle of TMU1-6)
+MIXED_FAMILIES = ("kn", "knr", "slip")
+
+
+def write_calibration(out: Path, cand: str, budget: int, mixed: bool = False) -> Path:
+    """The calibration config of a candidate on the protocol of configs/calibrate_karlsruhe.yaml;
+    mixed: the second protocol, the eight drained tests and MIXED_TEST, the undrained test scored on
+    q and p (undrained_curves)."""
+    d = out / ("karlsruhe_mixed" if mixed else "karlsruhe") / cand
     d.mkdir(parents=True, exist_ok=True)
     lo, hi, st = h_box(cand)
     sand = sand_dict("karlsruhe_fine_sand", **cand_params(cand), h=st)
     sand["name"] = f"Karlsruhe fine sand (start of the study, hardening_scale {cand})"
     (d / "start_sand.yaml").write_text(yaml.safe_dump(sand, sort_keys=False))
-    rel = os.path.relpath(ROOT / "configs" / "karlsruhe_drained.yaml", d)
-    text = (f"# hardening study: the protocol of configs/calibrate_karlsruhe.yaml, hardening_scale {cand}\n"
-            f"title: Karlsruhe fine sand, drained TMD tests (CMA-ES), hardening_scale {cand}\n"
+    rel = os.path.relpath(ROOT / "configs" / ("karlsruhe_drained_undrained.yaml" if mixed else "karlsruhe_drained.yaml"), d)
+    tests = list(CALIBRATION) + ([MIXED_TEST] if mixed else [])
+    what = f"drained TMD tests and {MIXED_TEST}" if mixed else "drained TMD tests"
+    text = (f"# hardening study: the protocol of configs/calibrate_karlsruhe.yaml{' with ' + MIXED_TEST if mixed else ''}, "
+            f"hardening_scale {cand}\n"
+            f"title: Karlsruhe fine sand, {what} (CMA-ES), hardening_scale {cand}\n"
             f"sand: start_sand.yaml\nrun_config: {rel}\n"
-            f"tests: [{', '.join(CALIBRATION)}]\nparameters:\n{KARLSRUHE_FREE}"
+            f"tests: [{', '.join(tests)}]\nparameters:\n{KARLSRUHE_FREE}"
             f"  h: {{lower: {lo:.6g}, upper: {hi:.6g}, scale: log, start: {st:.6g}}}\n"
-            "curves: {q_kPa: 1.0, eps_v: 1.0}\nobjective: mean_nrmse\npenalty: 1000.0\n"
+            "curves: {q_kPa: 1.0, eps_v: 1.0}\n"
+            + ("undrained_curves: {q_kPa: 1.0, p_kPa: 1.0}\n" if mixed else "")
+            + "objective: mean_nrmse\npenalty: 1000.0\n"
             f"optimizer: {{population: 12, sigma0: 0.25, budget: {budget}, seed: {SEED}, restarts: 1}}\n"
             "best_sets: {k: 5, min_distance: 0.1}\n")
     (d / "calibrate.yaml").write_text(text)
@@ -332,6 +346,19 @@ def stage_undrained(out: Path) -> None:
                              reason=(rm.reason + " | " + rc.reason)[:160]))
         pd.DataFrame(rows).to_csv(f, index=False, float_format="%.5g")
         log(f"undrained: {cand} done")
+
+
+def stage_karlsruhe_mixed(out: Path, budget: int, workers: int) -> None:
+    """The second protocol: the eight drained tests and one undrained (MIXED_TEST), per family of
+    MIXED_FAMILIES, the same budget and seed; then the same validation."""
+    for fam in MIXED_FAMILIES:
+        ref = FAMILIES[fam][0]
+        d = write_calibration(out, ref, budget, mixed=True)
+        calibrate(d, d / "calibrate.yaml", budget, workers)
+        best = d / "calibration" / "best_sand.yaml"
+        if best.exists() and not (d / "validation" / "validation.csv").exists():
+            subprocess.run([sys.executable, str(ROOT / "experiments" / "karlsruhe_validation.py"), str(best),
+                            "--out", str(d / "validation"), "--workers", str(workers)], check=False, env=env(), cwd=ROOT)
 
 
 # --------------------------------------------------------------------- pressure
@@ -483,6 +510,33 @@ def stage_report(out: Path, cands_other: list[str]) -> None:
         for cand, e in eqv.items():
             lines.append(f"- `{cand}` (h = {e['h']:.6g}): {e['objective']:.10f} against `{e['reference']}` "
                          f"{e['objective_reference']:.10f}")
+    mixed_rows = []
+    for fam in MIXED_FAMILIES:
+        ref = FAMILIES[fam][0]
+        d = out / "karlsruhe_mixed" / ref
+        hf, vf = d / "calibration" / "history.csv", d / "validation" / "validation.csv"
+        if not (hf.exists() and vf.exists()):
+            continue
+        hist = pd.read_csv(hf, comment="#")
+        ok = hist[hist.status == "ok"]
+        b = ok.loc[ok.objective.idxmin()]
+        v = pd.read_csv(vf)
+        dr = v[v.group == "drained, predicted (17)"]
+        tc = v[v.group == "undrained TC, predicted (TMU1-6)"]
+        tc5 = tc[tc.test != MIXED_TEST]
+        te = v[v.group == "undrained TE, predicted (TMU7-12)"]
+        fit = v[v.test == MIXED_TEST].iloc[0]
+        mixed_rows.append(f"| `{ref}` | {fam} | {b['h']:.4g} | {b['objective']:.4f} | {len(hist)} | "
+                          f"{int((hist.status != 'ok').sum())} | {pct(fit.nrmse_q)} / {pct(fit.nrmse_p)} | "
+                          f"{pct(dr.nrmse_q.median())} / {pct(dr.nrmse_eps_v.median())} | "
+                          f"{pct(tc5.nrmse_q.median())} / {pct(tc5.nrmse_p.median())} | "
+                          f"{pct(tc.nrmse_q.median())} / {pct(tc.nrmse_p.median())} | "
+                          f"{pct(te.nrmse_q.median())} / {pct(te.nrmse_p.median())} |")
+    if mixed_rows:
+        lines += ["", f"## Karlsruhe, second protocol: the eight drained tests and {MIXED_TEST} (q and p)", "",
+                  "| candidate | family | h (best) | objective (9 tests) | evaluations | failed "
+                  f"| {MIXED_TEST} fitted q / p′ | 17 unseen drained q / ε_v | TMU1–6 without {MIXED_TEST} q / p′ "
+                  "| TMU1–6 q / p′ | TMU7–12 q / p′ |", "|---|---|---|---|---|---|---|---|---|---|---|"] + mixed_rows
     pf = out / "pressure.csv"
     if pf.exists():
         p = pd.read_csv(pf)
@@ -612,7 +666,7 @@ def main(argv=None):
     ap.add_argument("--budget", type=int, default=360, help="evaluations per Karlsruhe calibration")
     ap.add_argument("--other-budget", type=int, default=144, help="evaluations per Toyoura / Dobrany calibration")
     ap.add_argument("--other", default="", help="candidates for Toyoura and Dobrany (default: the best two)")
-    ap.add_argument("--stages", default="table2,undrained,karlsruhe,pressure,other_sands,report")
+    ap.add_argument("--stages", default="table2,undrained,karlsruhe,karlsruhe_mixed,pressure,other_sands,report")
     a = ap.parse_args(argv)
     out = a.out.resolve()
     (out / "runs").mkdir(parents=True, exist_ok=True)
@@ -623,6 +677,8 @@ def main(argv=None):
         stage_undrained(out)
     if "karlsruhe" in stages:
         stage_karlsruhe(out, a.budget, a.workers)
+    if "karlsruhe_mixed" in stages:
+        stage_karlsruhe_mixed(out, a.budget, a.workers)
     if "pressure" in stages:
         stage_pressure(out)
     others = [c for c in a.other.split(",") if c] or best_two(out)
