@@ -59,8 +59,8 @@ def run_programme(cfg: C.Config, tests: list[C.TestConfig] | None = None, out: P
                   curves=None, experiments: dict | None = None, extra: dict | None = None,
                   log: Callable[[str], None] | None = None) -> Programme:
     """Run ``tests`` (default: all of cfg) in order; with ``out``, write <test>.csv for each and
-    summary.json (``extra`` added to it).  curves, experiments: see :func:`score` (experiments:
-    test name -> measurement).  log gets a line per test that stopped early and per warning."""
+    summary.json (``extra`` added to it).  curves, experiments: see :func:`score` (curves: also a
+    mapping test name -> curves; experiments: test name -> measurement).  log gets a line per test that stopped early and per warning."""
     from .driver import run_test
     from .io import write_csv, write_summary
 
@@ -73,7 +73,8 @@ def run_programme(cfg: C.Config, tests: list[C.TestConfig] | None = None, out: P
         if not res.completed and log is not None:
             log(f"{t.name}: {res.reason}")
         if t.experiment is not None:
-            prog.scores[t.name] = score(cfg, t, res, curves, (experiments or {}).get(t.name), log)
+            tc = curves.get(t.name) if isinstance(curves, dict) else curves
+            prog.scores[t.name] = score(cfg, t, res, tc, (experiments or {}).get(t.name), log)
     if out is not None:
         prog.summary = write_summary(cfg, prog.results, out, per_test=prog.scores, extra=extra)
     return prog

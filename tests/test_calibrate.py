@@ -374,3 +374,16 @@ def test_undrained_curves_score_the_undrained_tests(tmp_path):
         expected[t.name] = sum(w[c] * e[c][0] for c in w) / sum(w.values())
     assert res["per_test"] == pytest.approx(expected, rel=1e-12)
     assert res["objective"] == pytest.approx(np.mean(list(expected.values())), rel=1e-12)
+
+
+def test_mixed_calibration_runs_end_to_end_and_scores_its_best_fit_per_test(tmp_path, runner):
+    """granlab calibrate on a drained and an undrained test with undrained_curves: it completes and
+    its best fit's summary scores each test on its own curves (eps_v for TMD2, p for TMU3)."""
+    cfg = _mixed_calibration(tmp_path, "{q_kPa: 1.0, p_kPa: 1.0}")
+    out = tmp_path / "cal"
+    res = runner.invoke(app, ["calibrate", str(cfg), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    import json
+    summ = json.loads((out / "best_fit" / "summary.json").read_text())
+    scored = {t["name"]: set(t["nrmse"]) for t in summ["tests"]}
+    assert scored == {"TMD2": {"q_kPa", "eps_v"}, "TMU3": {"q_kPa", "p_kPa"}}

@@ -13,7 +13,7 @@ import yaml
 from .. import __version__
 from ..io import FLOAT_FORMAT
 from .objective import OK, config_with, sand_with
-from .schema import Problem
+from .schema import Problem, curves_of
 
 
 def history_frame(problem: Problem, history: list[dict]) -> pd.DataFrame:
@@ -134,8 +134,10 @@ def write_best_fit(problem: Problem, row: dict, out: Path, pdf: bool = False) ->
     values = {p.name: float(row[p.name]) for p in problem.params}
     fit = out / "best_fit"
     fit.mkdir(parents=True, exist_ok=True)
-    curves = list(dict.fromkeys([*problem.spec.curves, *(problem.spec.undrained_curves or {})]))
-    prog = run_programme(config_with(problem, values), out=fit, curves=curves,
+    cfg = config_with(problem, values)
+    # each test on its own curves (undrained_curves for the undrained tests where given)
+    curves = {t.name: list(curves_of(problem.spec, t)) for t in cfg.tests}
+    prog = run_programme(cfg, out=fit, curves=curves,
                          experiments=problem.experiments,
                          extra={"calibration": {"config": problem.path, "objective": row["objective"],
                                                 "parameters": values}})
