@@ -176,18 +176,19 @@ def patterns(mat, state, deps, control) -> list[str]:
     """Steps 2 and 3: the consistent patterns of the rate problem, the softening contacts."""
     s, de, ab, ad = _solver(mat, state, deps, control, 1e-3)
     cp, pp = mat.contact, mat.packed
-    fn, fr, al, f0 = state.fn, state.fr, state.al, state.fn0
+    fn, fr, al_state, f0 = state.fn, state.fr, state.al, state.fn0
+    al = al_state[:, :2]  # the back-ratios (with the reversal memory the state also carries alpha_in)
     N = fn.size
     q = fr - fn[:, None] * al
     r = np.linalg.norm(q, axis=1)
     on = np.flatnonzero(r >= (1.0 - H.ON_SURFACE) * cp.m * fn)
     ratio = {int(i): float(al[i] @ q[i] / (r[i] * ab)) for i in on}
-    Ke = integrate_with_tangent(cp, fn, fr, al, f0, np.zeros((N, 3)), ab, ad, pp)[4].copy()
+    Ke = integrate_with_tangent(cp, fn, fr, al_state, f0, np.zeros((N, 3)), ab, ad, pp)[4].copy()
     Kp, normal = Ke.copy(), np.zeros((N, 3))
     for i in on:
         v = np.zeros((N, 3))
         v[i, 1:] = 1e-13 * q[i] / r[i]
-        Kp[i] = integrate_with_tangent(cp, fn, fr, al, f0, v, ab, ad, pp)[4][i]
+        Kp[i] = integrate_with_tangent(cp, fn, fr, al_state, f0, v, ab, ad, pp)[4][i]
         normal[i] = np.concatenate([[-(al[i] @ q[i]) / r[i] - cp.m], q[i] / r[i]])  # dF/df
     soft = [int(i) for i in on if ratio[int(i)] > 1.0]
     groups: dict[float, list[int]] = {}
