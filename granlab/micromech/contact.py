@@ -83,7 +83,7 @@ HARDENING_SCALES = {
 # reversal (SANISAND's h = b0 / ((alpha - alpha_in):n)); with it the back-ratio array of the state is
 # (N, 4), (alpha, alpha_in), else (N, 2)
 HARDENING_MEMORIES = {"none": 0, "reversal": 1}
-REVERSAL_FLOOR = 1e-2  # the floor of the distance (alpha - alpha_in).s since the last reversal, in units of m
+REVERSAL_FLOOR = 1e-2  # the (smooth) floor of the distance (alpha - alpha_in).s since the last reversal, in units of m
 # PHI_C, PHI_KFLOOR, PHI_FLOOR: constants of the normal law derived from the parameters
 # (c = (1 - n_e) k_n0 f_ref^-n_e, k_n(f_floor), phi(f_floor), c f_ref^n_e), computed once when packed
 # FLOWLIM: the contractancy limit (`_limited_flow`): the margin beta kept in the loading denominator, 0 = none
@@ -252,7 +252,8 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2):
     h (k_r/f_n) |1 - alpha.s/ab| / ab, whose rate along s is (h k_r/f_n)(1 - alpha.s/ab)^2;
     6 (SANISAND's b0 ~ (p/p_at)^-1/2 per unit strain) h (f_ref/f_n)^(1/2) / d50.  With the
     reversal memory (pp[MEMORY] = 1) h_eff is divided by the distance since the last reversal,
-    max((alpha - alpha_in).s, REVERSAL_FLOOR m), alpha_in = (ai1, ai2) (unused without it)."""
+    floored smoothly: (<(alpha - alpha_in).s>^2 + (REVERSAL_FLOOR m)^2)^(1/2), alpha_in = (ai1, ai2)
+    (unused without the memory)."""
     mode = pp[HMODE]
     if mode == 1.0:
         h_eff = pp[H] * kn / fn
@@ -284,7 +285,7 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2):
 @_jit_inline
 def _reversal_point(x):
     """alpha_in of the contact state x: its entries 6 and 7 where x carries them (the kernel's
-    x, of 8 entries), else 0 (a state of 6 entries, for the scales that have no alpha_in)."""
+    x, of 8 entries), else 0 (a state of 6 entries, as callers without the memory may pass)."""
     if x.shape[0] > 6:
         return x[6], x[7]
     return 0.0 * x[0], 0.0 * x[0]
@@ -385,7 +386,7 @@ def _flow_residual(xa1, xa2, d0, scale_n, dphi, lam, Rn, a1, a2, h1, h2):
 
 @_jit_noref
 def _residual(pp, x, cx, d, v, ab, ad, E, out):
-    """Backward-Euler return from the committed state x = (f_n, f_r, alpha, f_n0) under
+    """Backward-Euler return from the committed state x = (f_n, f_r, alpha, f_n0[, alpha_in]) under
     the increment d = (d_n, d_r), at the trial unknowns v.
 
     Open wedge, v = (f_n, alpha): s = unit(z_trial) and the multiplier follow from
