@@ -278,7 +278,7 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2):
         if dist.real < 0.0:
             dist = 0.0 * dist
         floor = REVERSAL_FLOOR * pp[M]
-        h_eff = h_eff / (dist * dist + floor * floor) ** 0.5
+        h_eff = h_eff / np.sqrt(dist * dist + floor * floor)
     return h_eff * (ab * q1 - r_ef * a1), h_eff * (ab * q2 - r_ef * a2)
 
 
