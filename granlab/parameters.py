@@ -85,7 +85,8 @@ class SandParameters(_Strict):
         "(granlab choice; docs/model.md section 4.3)")
     hardening_memory: Literal["none", "reversal"] = Field(
         "none", description="none: h_eff as its scale says; reversal: h_eff divided by the distance "
-        "max((alpha - alpha_in).s, 0.01 m) the back-ratio has travelled since the contact's last load reversal "
+        "w = <(alpha - alpha_in).s> the back-ratio has travelled since the contact's last load reversal, floored "
+        "smoothly as (w^2 + (0.01 m)^2)^(1/2) "
         "(alpha_in; SANISAND's h = b0 / ((alpha - alpha_in):n); granlab choice, docs/model.md section 4.3)")
     contractancy_limit: Literal["loading_denominator", "none"] = Field(
         "loading_denominator", description="loading_denominator: Eq. 4's plastic compaction of a contact limited "

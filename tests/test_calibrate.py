@@ -387,3 +387,12 @@ def test_mixed_calibration_runs_end_to_end_and_scores_its_best_fit_per_test(tmp_
     summ = json.loads((out / "best_fit" / "summary.json").read_text())
     scored = {t["name"]: set(t["nrmse"]) for t in summ["tests"]}
     assert scored == {"TMD2": {"q_kPa", "eps_v"}, "TMU3": {"q_kPa", "p_kPa"}}
+
+
+def test_undrained_curves_bad_weight_is_a_one_line_error(tmp_path):
+    """A negative weight in undrained_curves: one line naming the file, the field and the range."""
+    with pytest.raises(C.ConfigError) as err:
+        load_calibration(_mixed_calibration(tmp_path, "{q_kPa: -1.0, p_kPa: 1.0}"))
+    msg = str(err.value)
+    assert msg.count("\n") == 0
+    assert msg.endswith("mixed.yaml: undrained_curves.q_kPa: weight -1; allowed: [0, inf)")
