@@ -21,7 +21,7 @@ def test_convergence_command(tmp_path):
     r = CliRunner().invoke(app, ["convergence", str(cfg), "--out", str(out), "--d-eps", "2e-3", "--d-eps", "1e-3",
                                  "--d-eps", "5e-4", "--error-tol", "1e-2", "--error-tol", "1e-3",
                                  "--rule", "bazant_oh_37", "--reference-rule", "bazant_oh_37",
-                                 "--reference-d-eps", "1.25e-4", "--target", "0.02"])
+                                 "--reference-d-eps", "2.5e-5", "--target", "0.02"])
     assert r.exit_code == 0, r.output
     df = pd.read_csv(out / "convergence.csv")
     assert set(df.columns) >= {"test", "rule", "d_eps", "equilibrium_tol", "time_s", "err_q_rms", "err_q_max",
@@ -42,6 +42,8 @@ def test_convergence_command(tmp_path):
     tol = df[same]
     assert len(tol) == 2 and np.ptp(tol["err_q_max"]) < 0.1 * tol["err_q_max"].max()
     # adaptive increments: a tighter error tolerance gives a smaller error with more increments
+    # (errors of 0.2-0.5 %: the reference's increment is small enough to resolve them; at
+    # 1.25e-4 its own error was of the same size)
     ad = df[(df["step_control"] == "adaptive") & (df["equilibrium_tol"] == 1e-9)].sort_values("error_tol")
     assert ad["err_q_rms"].iloc[0] < ad["err_q_rms"].iloc[1]
     assert ad["increments"].iloc[0] > ad["increments"].iloc[1]

@@ -41,6 +41,7 @@ MAX_REJECTIONS = 12  # retries of one increment with a smaller size
 SAFETY = 0.9  # the next size aims at this fraction of error_tol (error ~ size^2: factor SAFETY (tol/err)^(1/2))
 MIN_SHRINK = 0.2  # a rejected increment shrinks by this factor at the most
 MAX_GROWTH = 2.0  # an accepted increment lets the next grow by this factor at the most
+PREDICT_MAX_RATIO = 2 * MAX_GROWTH  # the last increment predicts the next's forward step up to this ratio of sizes
 PLATEAU_SHRINK = 0.125  # an error still above PLATEAU_ERROR of the first at this fraction of the first size ...
 PLATEAU_ERROR = 0.5  # ... is a plateau: no truncation error, a jump to another branch
 # fixed increments
@@ -164,11 +165,21 @@ def quantities(sigma, eps, e, ctx: Context) -> dict:
 
 
 def local_error(dsig, deps, D_start, p_kPa) -> float:
-    """Local error estimate of one backward-Euler increment, relative to p.
+    """Local error estimate of one backward-Euler increment, relative to p: half the largest
+    stress component of d_sigma - D_start d_eps.
 
-    Backward Euler takes the stress increment with the tangent at the end of the
-    increment, forward Euler would take D_start d_eps; both are first order and their
-    difference is twice the leading local error term, (1/2) d^2 sigma/d eps^2 h^2."""
+    Backward Euler takes the stress increment with the rate at the end of the increment,
+    forward Euler with the rate at its start; both are first order and their difference is
+    twice the leading local error term, (1/2) d^2 sigma/d eps^2 h^2.  The driver passes the
+    increment less its forward step predicted from the last committed increment (``_error``):
+    the start rate is that increment's secant, which backward Euler took with the rate at its
+    end, the committed state.  D_start, the material's algorithmic tangent of the last
+    increment, is not the rate at the committed state (with gradual hardening it is off by
+    tens of per cent whatever the next increment: an estimate D_start d_eps alone is first
+    order in h, docs/robustness.md); it only maps the small difference between the strain
+    taken and the strain predicted, and it is the forward step where there is no last
+    increment in the same loading direction (a step's first increment, after a reversal or
+    a rollback)."""
     return 0.5 * float(np.abs(dsig - D_start @ deps).max()) / max(abs(p_kPa), 1.0)
 
 
@@ -294,6 +305,10 @@ class _StepRun:
         # increment) rather than starting at the largest and being rejected down
         self.h = self.h_nom * ADAPTIVE_FIRST_FRACTION if self.adaptive else self.h_nom
         self.err = 0.0
+        self.prev = None  # (d_sigma, d_eps, size) of the last committed increment, where it predicts the next
+        # N/V lagged: each increment starts out of balance with the last one's end (its rate jumps
+        # by the change of N/V), so the last increment does not predict the next
+        self.predicts = num.nv_update != "lagged"
         self.n_inc = 0
         self.q_prev = None  # the quantities of the last committed increment, while still current
         self.history: list[_Snapshot] = []  # the last committed increments of the step, to undo
@@ -373,7 +388,7 @@ class _StepRun:
                 continue
             if not self.adaptive:
                 return sol, h_try, last, cut
-            err = self.err = local_error(sol.sigma - t.ctx.sigma, sol.deps, t.D, q_old["p_kPa"])
+            err = self.err = self._error(sol, q_old["p_kPa"], h_try)
             if err <= num.error_tol:
                 return sol, h_try, last, cut
             if rejected == 0:
@@ -391,6 +406,16 @@ class _StepRun:
             t.stats["rejected"] += 1
             h_try = max(self.h_min, h_try * max(MIN_SHRINK, SAFETY * (num.error_tol / err) ** 0.5))
             last = False
+
+    def _error(self, sol: _Solution, p_kPa: float, h: float) -> float:
+        """The increment's local error estimate (``local_error``), its forward step predicted by
+        the last committed increment where there is one in this loading direction."""
+        dsig, deps = sol.sigma - self.t.ctx.sigma, sol.deps
+        if self.predicts and self.prev is not None and h <= PREDICT_MAX_RATIO * self.prev[2]:
+            dsig_p, deps_p, h_p = self.prev
+            r = h / h_p
+            dsig, deps = dsig - r * dsig_p, deps - r * deps_p
+        return local_error(dsig, deps, self.t.D, p_kPa)
 
     def _land(self, event, q_old: dict, sol: _Solution, q_new: dict, h_try: float):
         """Land the increment on the event's target by secant iterations on its size:
@@ -426,6 +451,7 @@ class _StepRun:
         if len(self.history) > ROLLBACK_DEPTH:
             self.history.pop(0)
         self.hold_left = max(0, self.hold_left - 1)
+        self.prev = (sol.sigma - ctx.sigma, sol.deps, h)
         t.state, t.D = sol.state, sol.D
         ctx.sigma, ctx.eps, ctx.e = sol.sigma, ctx.eps + sol.deps, sol.state.e  # new arrays (see Context.saved)
         self.kind.committed(ctx, h)
@@ -459,6 +485,7 @@ class _StepRun:
             if event[0] == "reverse":
                 self.kind.reverse(ctx, q_now["eps_a"])
                 self.q_prev = None  # the cycle counters change
+                self.prev = None
             else:
                 return _DONE
         if self.targets.reached(q_now, ctx.reversals):
@@ -485,6 +512,7 @@ class _StepRun:
         del t.snaps[snap.n_snaps:]
         t.n_rose = snap.n_rose
         self.q_prev = None
+        self.prev = None
         self.h = self.h_hold = max(self.h_min, ROLLBACK_SHRINK * snap.h)
         self.hold_left = ROLLBACK_HOLD
 

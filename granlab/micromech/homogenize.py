@@ -21,7 +21,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import _kernels
+from . import _kernels, contact
 from .contact import ContactFailure, ContactParams, _solve_small, integrate_with_tangent
 from ..errors import SimulationFailure
 
@@ -127,6 +127,24 @@ def fold_note(m: float, fn, fr, al, ab: float) -> str:
             f"{float(np.max(ratio)):.4g} > 1) and soften while the stress loads them: a fold of the contacts' "
             f"equilibrium, which has no continuous solution here (where the ratios alpha^b, alpha^d lag behind "
             f"the increment, numerics.bounds_update: implicit may avoid it)")
+
+
+def limit_note(pp, fn, fr, al, fn0, ab: float, ad: float) -> str:
+    """Where a Newton stalls from a state with contacts at a limit point of their force-slip law
+    (`contact.loading_denominator` at most `contact.LIMIT_POINT` of k_r m: dilatancy and hardening
+    cancel the elastic slip stiffness, the law turns back): the explanation appended to its failure,
+    as the contact return gives it when it is the return that fails."""
+    ratios = []
+    for i in range(fn.shape[0]):
+        x = np.array([fn[i], *fr[i], *al[i, :2], fn0[i], *al[i, 2:]])
+        r = contact.loading_denominator(pp, x, ab, ad)
+        if r is not None and r <= contact.LIMIT_POINT:
+            ratios.append(r)
+    if not ratios:
+        return ""
+    return (f"; {len(ratios)} contacts are at a limit point of their force-slip law: their dilatancy and "
+            f"hardening cancel their elastic slip stiffness (loading denominator down to {min(ratios):.2g} of "
+            f"k_r m; at 0 or below no return continues them, a model limit of this parameter set)")
 
 
 STALL_ACCEPT = 1e3  # an equilibrium Newton with no descent left within this factor of its tolerance has converged
@@ -485,10 +503,10 @@ class _GeneralIncrement:
         return np.concatenate([Rc.ravel(), Rk, Rr]), merit
 
     def _fold_note(self) -> str:
-        """`fold_note` of the committed state."""
-        fn, fr, al, _ = self.state0
-        return fold_note(self.cparams.m, np.asarray(fn, float), np.asarray(fr, float), np.asarray(al, float),
-                         float(self.ab))
+        """`fold_note` and `limit_note` of the committed state."""
+        fn, fr, al, fn0 = (np.asarray(a, float) for a in self.state0)
+        return (fold_note(self.cparams.m, fn, fr, al, float(self.ab))
+                + limit_note(self.pp, fn, fr, al, fn0, float(self.ab), float(self.ad)))
 
     def failure(self, it: int, x: _Iterate, reason: str, final: bool = False) -> IncrementFailure:
         """The IncrementFailure of this increment at iterate x."""
