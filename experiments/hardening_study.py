@@ -153,15 +153,26 @@ def at(x, y, x0):
     return float(np.interp(x0, x, y))
 
 
+ETA_COMPRESSIBILITY = 1.0  # the stress ratio q/p at which the volumetric strains of two tests are compared
+
+
 def curve_figures(d: pd.DataFrame) -> dict:
     """Figures of one drained compression curve (compression positive, eps in [-])."""
     ea, q, ev = d["eps_a"].to_numpy(float), d["q_kPa"].to_numpy(float), d["eps_v"].to_numpy(float)
+    p = d["p_kPa"].to_numpy(float)
     i = int(np.argmax(q))
     j = int(np.argmax(ev))
     end = ea[-1]
+    # the contracting branch (up to the largest contraction): eps_v at a given stress ratio, and the
+    # stress ratio of the largest contraction (phase transformation)
+    eta = q[: j + 1] / p[: j + 1]
+    rising = bool(np.all(np.diff(eta) > 0))
+    ev_eta = float(np.interp(ETA_COMPRESSIBILITY, eta, ev[: j + 1])) if rising and eta[-1] >= ETA_COMPRESSIBILITY \
+        else float("nan")
     # softening: q at the end at least 5 % below the peak, peak before the end
     return dict(eps_peak=float(ea[i]), q_peak_kPa=float(q[i]), eps_dilation_onset=float(ea[j]),
-                max_contraction=float(ev[j]), q1_kPa=at(ea, q, 0.01), q5_over_q20=at(ea, q, 0.05) / at(ea, q, 0.20),
+                max_contraction=float(ev[j]), eta_max_contraction=float(eta[-1]), eps_v_at_eta1=ev_eta,
+                q1_kPa=at(ea, q, 0.01), q5_over_q20=at(ea, q, 0.05) / at(ea, q, 0.20),
                 softens=bool(q[-1] < 0.95 * q[i] and ea[i] < end - 1e-9), eps_end=float(end))
 
 
@@ -198,15 +209,22 @@ def table2_summary(df: pd.DataFrame) -> dict:
     s["hostun_dense_n"] = len(dense)
     s["hostun_loose_q5_q20"] = list(loose.q5_over_q20)
     s["cambria_eps_peak"] = list(c.eps_peak)
-    n_q1 = n_con = n_p = 0
+    n_q1 = n_con = n_eta = n_eta_p = n_p = 0
     for p0, g in c.groupby("p0_kPa"):
         a, b = g[g.omega_deg == 0], g[g.omega_deg == 90]
         if len(a) and len(b):
             n_p += 1
             n_q1 += int(a.q1_kPa.iloc[0] > b.q1_kPa.iloc[0])
             n_con += int(a.max_contraction.iloc[0] < b.max_contraction.iloc[0])
+            if "eps_v_at_eta1" in g and np.isfinite(a.eps_v_at_eta1.iloc[0]) and np.isfinite(b.eps_v_at_eta1.iloc[0]):
+                n_eta_p += 1  # both contract up to q/p = 1
+                n_eta += int(a.eps_v_at_eta1.iloc[0] < b.eps_v_at_eta1.iloc[0])
     s["cambria_q1_larger_at_0"] = f"{n_q1}/{n_p}"
     s["cambria_less_contraction_at_0"] = f"{n_con}/{n_p}"
+    s["cambria_less_eps_v_at_eta1_at_0"] = f"{n_eta}/{n_eta_p}" if n_eta_p else "–"
+    if "eta_max_contraction" in c:
+        s["cambria_eta_max_contraction_0_90"] = [list(c[c.omega_deg == 0].eta_max_contraction),
+                                                 list(c[c.omega_deg == 90].eta_max_contraction)]
     done = dict(
         dense=all(0.015 <= v <= 0.08 for v in dense.eps_peak) and s["hostun_dense_soften"] == len(dense),
         loose=all(0.5 <= v <= 0.9 for v in loose.q5_over_q20),
@@ -454,13 +472,22 @@ def pct(v):
     return "–" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{100 * v:.1f} %"
 
 
+def eta_pt(s: dict) -> str:
+    """The range of the stress ratio at the largest contraction of the Cambria tests, ω = 0° / 90°."""
+    v = s.get("cambria_eta_max_contraction_0_90")
+    if not v:
+        return "–"
+    return " / ".join(f"{min(x):.2f}–{max(x):.2f}" for x in v)
+
+
 def stage_report(out: Path, cands_other: list[str]) -> None:
     lines = ["# Hardening-scale study: results", "",
              "Written by `python experiments/hardening_study.py` (see docs/hardening_scale.md).", ""]
     lines += ["## Table 2 programmes, parameters unchanged", "",
               "| candidate | h_eff | completed | Hostun dense peak ε_a | Hostun dense softens | Hostun loose q(5 %)/q(20 %) "
-              "| Cambria peak ε_a | Cambria ω=0° larger q(1 %) | ω=0° smaller largest contraction |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "| Cambria peak ε_a | Cambria ω=0° larger q(1 %) | ω=0° smaller largest contraction "
+              "| ω=0° smaller ε_v at q/p = 1 | q/p at the largest contraction, ω = 0° / 90° |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     summ = {}
     for cand, (eq, unit, fam, _) in CANDIDATES.items():
         f = out / f"table2_{cand}.csv"
@@ -472,7 +499,8 @@ def stage_report(out: Path, cands_other: list[str]) -> None:
         rr = lambda v: f"{min(v):.2f}–{max(v):.2f}" if v else "–"  # noqa: E731
         lines.append(f"| `{cand}` | {eq.replace('|', chr(92) + '|')} | {s['completed']} | {rng(s['hostun_dense_eps_peak'])} | "
                      f"{s['hostun_dense_soften']}/{s['hostun_dense_n']} | {rr(s['hostun_loose_q5_q20'])} | "
-                     f"{rng(s['cambria_eps_peak'])} | {s['cambria_q1_larger_at_0']} | {s['cambria_less_contraction_at_0']} |")
+                     f"{rng(s['cambria_eps_peak'])} | {s['cambria_q1_larger_at_0']} | {s['cambria_less_contraction_at_0']} | "
+                     f"{s['cambria_less_eps_v_at_eta1_at_0']} | {eta_pt(s)} |")
     (out / "table2_summary.json").write_text(json.dumps(summ, indent=1, default=str))
     lines += ["", "Per test: `table2_<candidate>.csv` (peak strain and q_peak, strain at the onset of dilation = "
               "strain at the largest contraction, q at 1 %, q(5 %)/q(20 %)).", ""]
