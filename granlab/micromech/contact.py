@@ -998,6 +998,12 @@ def _integrate_contacts(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0,
 LIMIT_POINT = 1e-2  # loading denominators below this fraction of k_r m mark a limit point
 
 
+def state_vector(fn, fr, al, fn0, i: int) -> np.ndarray:
+    """Contact i of the arrays of a state as the kernel's x: (f_n, f_r, alpha, f_n0[, alpha_in])."""
+    al = np.asarray(al, float)
+    return np.array([fn[i], *np.asarray(fr, float)[i], *al[i, :2], np.asarray(fn0, float)[i], *al[i, 2:]])
+
+
 def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> float | None:
     """The denominator of the plastic multiplier of a contact on the open wedge, relative to
     its elastic part k_r m: with F = |f_r - f_n alpha| - m f_n and the flow (m s, R_n) per unit
@@ -1064,8 +1070,7 @@ def integrate_with_tangent(p: ContactParams, fn, fr, al, fn0, dd, ab: float, ad:
                          np.ascontiguousarray(fn0, dtype=float), np.ascontiguousarray(dd, dtype=float),
                          float(ab), float(ad), o_fn, o_fr, o_al, o_f0, K, status, V, n_split)
     if bad >= 0:
-        x = np.array([fn[bad], *np.asarray(fr, float)[bad], *al[bad, :2], np.asarray(fn0, float)[bad], *al[bad, 2:]])
-        ratio = loading_denominator(pp, x, float(ab), float(ad))
+        ratio = loading_denominator(pp, state_vector(fn, fr, al, fn0, bad), float(ab), float(ad))
         limit = ""
         if ratio is not None and ratio <= LIMIT_POINT:
             limit = (f"; the contact is at a limit point of its force-slip law: its dilatancy and hardening "

@@ -136,8 +136,7 @@ def limit_note(pp, fn, fr, al, fn0, ab: float, ad: float) -> str:
     as the contact return gives it when it is the return that fails."""
     ratios = []
     for i in range(fn.shape[0]):
-        x = np.array([fn[i], *fr[i], *al[i, :2], fn0[i], *al[i, 2:]])
-        r = contact.loading_denominator(pp, x, ab, ad)
+        r = contact.loading_denominator(pp, contact.state_vector(fn, fr, al, fn0, i), ab, ad)
         if r is not None and r <= contact.LIMIT_POINT:
             ratios.append(r)
     if not ratios:
@@ -506,7 +505,8 @@ class _GeneralIncrement:
         """`fold_note` and `limit_note` of the committed state."""
         fn, fr, al, fn0 = (np.asarray(a, float) for a in self.state0)
         return (fold_note(self.cparams.m, fn, fr, al, float(self.ab))
-                + limit_note(self.pp, fn, fr, al, fn0, float(self.ab), float(self.ad)))
+                + limit_note(self.cparams.packed() if self.pp is None else self.pp, fn, fr, al, fn0,
+                             float(self.ab), float(self.ad)))
 
     def failure(self, it: int, x: _Iterate, reason: str, final: bool = False) -> IncrementFailure:
         """The IncrementFailure of this increment at iterate x."""
