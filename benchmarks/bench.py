@@ -5,7 +5,9 @@
 
 Prints medians (and min/max) of wall time over repeats, measured in one run:
  (1) dense Hostun (e0 = 0.60, p0 = 100 kPa) drained triaxial to 20 % axial strain,
-     37 directions, default numerics, in process;
+     37 directions, default numerics and hardening law, in process; then the same under
+     kn_over_fn without memory, the law of (1) before the default changed (2026-12-19), so
+     that figures of the solver from before and after compare on the same physics;
  (2) the same with Bazant-Oh 21 and Lebedev-17 directions;
  (3) `granlab run configs/quickstart.yaml` as a whole process (wall time), with the
      ahead-of-time kernels (the default) and with GRANLAB_KERNELS=jit, alternating;
@@ -41,13 +43,18 @@ from granlab.driver import run_test  # noqa: E402
 SAND = yaml.safe_load(open(ROOT / "configs" / "sands" / "hostun.yaml"))
 
 
-def cfg(rule="bazant_oh_37", d_eps=None, eps_end=0.20, step_control=None, **numerics):
+# the hardening law of (1) until 2026-12-19 (docs/hardening_scale.md, "The default")
+FORMER_LAW = {"hardening_scale": "kn_over_fn", "hardening_memory": "none"}
+
+
+def cfg(rule="bazant_oh_37", d_eps=None, eps_end=0.20, step_control=None, law=None, **numerics):
     num = {"rule": rule, **numerics}
+    sand = SAND if law is None else {**SAND, "parameters": {**SAND["parameters"], **law}}
     if d_eps is not None:
         num["d_eps"] = d_eps
     if step_control is not None:
         num["step_control"] = step_control
-    return C.config_from_dict({"sand": SAND, "numerics": num, "tests": [{
+    return C.config_from_dict({"sand": sand, "numerics": num, "tests": [{
         "name": "dense", "initial": {"p_kPa": 100, "e0": 0.60},
         "steps": [{"kind": "triaxial", "until": {"eps_a": eps_end}}]}]})
 
@@ -113,6 +120,10 @@ def main(argv=None):
     n = res.meta["increments"]
     line("(1) Hostun dense, 20 %, bazant_oh_37", ts, f"  {n} increments, {1e3 * statistics.median(ts) / n:.2f} ms/increment")
     fast = statistics.median(ts)
+    ts_f, res_f = timed(cfg(law=FORMER_LAW), a.repeats)
+    n_f = res_f.meta["increments"]
+    line("    the same, kn_over_fn (the former default)", ts_f,
+         f"  {n_f} increments, {1e3 * statistics.median(ts_f) / n_f:.2f} ms/increment, ratio {fast / statistics.median(ts_f):.2f}")
     ts_g, _ = timed(cfg(), a.repeats, material=general_solver(cfg()))
     line("    the same, general increment solver", ts_g, f"  ratio {statistics.median(ts_g) / fast:.2f}")
     res_default = res

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The run time of the quickstart test under the hardening laws that the study weighs for the
-default (docs/hardening_scale.md, "The default"): today's kn_over_fn, m_kr_over_fn, and both with
-the reversal memory.  Paper's Table 2 Hostun set, configs/quickstart.yaml's test and numerics;
+default (docs/hardening_scale.md, "The default"): kn_over_fn (the default until 2026-12-19),
+m_kr_over_fn, and both with the reversal memory (m_kr_over_fn+reversal: the default since).  Paper's Table 2 Hostun set, configs/quickstart.yaml's test and numerics;
 medians of --repeats runs in one process after a warm-up run, the ratio to kn_over_fn.
 
     python benchmarks/hardening_cost.py [--repeats 5]
@@ -25,8 +25,9 @@ sys.path.insert(0, str(ROOT))
 from granlab import config as C  # noqa: E402
 from granlab.driver import run_test  # noqa: E402
 
-LAWS = {"kn_over_fn": {}, "kn_over_fn+reversal": {"hardening_memory": "reversal"},
-        "m_kr_over_fn": {"hardening_scale": "m_kr_over_fn"},
+LAWS = {"kn_over_fn": {"hardening_scale": "kn_over_fn", "hardening_memory": "none"},
+        "kn_over_fn+reversal": {"hardening_scale": "kn_over_fn", "hardening_memory": "reversal"},
+        "m_kr_over_fn": {"hardening_scale": "m_kr_over_fn", "hardening_memory": "none"},
         "m_kr_over_fn+reversal": {"hardening_scale": "m_kr_over_fn", "hardening_memory": "reversal"}}
 
 

@@ -22,9 +22,10 @@ parameters:
   n_b: {lower: 0.1, upper: 5.0}                           # bounding exponent [-]
   n_d: {lower: 0.2, upper: 8.0}                           # dilatancy exponent [-]
   A_d: {lower: 0.05, upper: 5.0, scale: log}              # dilatancy constant [-]
-  # hardening: the Hostun value 5.34 makes q peak within 0.5 % strain where these tests
-  # harden over 5-10 %; runs of TMD2 and TMD25 (calibration tests) put h near 0.03-0.1
-  h: {lower: 0.005, upper: 50.0, scale: log, start: 0.1}  # hardening constant [-]
+  # hardening (the default law, h_eff = h m k_r / (f_n w), w the distance since the last
+  # reversal): starts at the Hostun value 5.34; a box 1e4 wide, in log scale, as the former
+  # protocol's [0.005, 50] for kn_over_fn
+  h: {lower: 0.2, upper: 2000.0, scale: log}  # hardening constant [-]
 curves: {q_kPa: 1.0, eps_v: 1.0}
 objective: mean_nrmse
 penalty: 1000.0

@@ -80,11 +80,11 @@ class SandParameters(_Strict):
     cap: Cap = Cap()
     hardening_scale: Literal["kn_over_fn", "none", "kr_over_fn", "m_kr_over_fn", "per_d50", "chang_hicher",
                              "sanisand_b0"] = Field(
-        "kn_over_fn", description="h_eff [1/mm] of Eq. 5: kn_over_fn h k_n/f_n, none h, kr_over_fn h k_r/f_n, m_kr_over_fn "
+        "m_kr_over_fn", description="h_eff [1/mm] of Eq. 5: kn_over_fn h k_n/f_n, none h, kr_over_fn h k_r/f_n, m_kr_over_fn "
         "h m k_r/f_n, per_d50 h/d50, chang_hicher h (k_r/f_n)|1 - alpha.s/alpha_b|/alpha_b, sanisand_b0 h (f_ref/f_n)^(1/2)/d50 "
         "(granlab choice; docs/model.md section 4.3)")
     hardening_memory: Literal["none", "reversal"] = Field(
-        "none", description="none: h_eff as its scale says; reversal: h_eff divided by the distance "
+        "reversal", description="none: h_eff as its scale says; reversal: h_eff divided by the distance "
         "w = <(alpha - alpha_in).s> the back-ratio has travelled since the contact's last load reversal, floored "
         "smoothly as (w^2 + (0.01 m)^2)^(1/2) "
         "(alpha_in; SANISAND's h = b0 / ((alpha - alpha_in):n); granlab choice, docs/model.md section 4.3)")

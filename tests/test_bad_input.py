@@ -228,8 +228,9 @@ INCOMPLETE = {
         ["step 1 (cyclic_triaxial)", "strain limit of 0.5 (50 %) | material point: "]),
     "increment_budget": Case(num("max_increments: 50").replace("until: {eps_a: 0.02}", "until: {q_kPa: 2000}"),
                              ["step 1 (triaxial)", "used its budget of 50 increments", "until.q_kPa = 2000 kPa"]),
-    "dense_cyclic_ru_never_reached": Case(  # p settles at 9 kPa: ru stays near 0.94 (about 8 s)
-        step("{kind: cyclic_triaxial, drainage: undrained, amplitude_q_kPa: 10, until: {ru: 0.99}}"),
+    "dense_cyclic_ru_never_reached": Case(  # p settles at 2.4 kPa: ru stays near 0.976 (about 2 s)
+        edit(STEP, "{kind: cyclic_triaxial, drainage: undrained, amplitude_q_kPa: 10, until: {ru: 0.99}}",
+             num("max_increments: 20000")),
         ["step 1 (cyclic_triaxial)", "no progress toward it over the last 50 cycles", "until.ru = 0.99 (closest"]),
     "oedometric_unloading_to_zero_stress": Case(
         step("{kind: oedometric, direction: unloading, until: {eps_a: -0.05}}"),

@@ -152,7 +152,8 @@ def test_ratios_that_do_not_settle_take_the_closest_not_a_cut_back():
     par = {"kn0_N_per_mm": 183.3795955439618, "ne": 0.04271558002271146, "krR": 0.38767067655568094,
            "phi_c_deg": 39.80877992417972, "e_ref": 2.0795157596030416, "lambda": 0.2842420377583952,
            "xi": 0.13689167688279516, "n_b": 3.3606811607151292, "n_d": 3.2887549153002045,
-           "A_d": 0.43489047789515906, "h": 7.161934913137645, "d50_mm": 1.3, "hardening_scale": "kn_over_fn"}
+           "A_d": 0.43489047789515906, "h": 7.161934913137645, "d50_mm": 1.3, "hardening_scale": "kn_over_fn",
+           "hardening_memory": "none"}
     runs = _drained_both_ways("h1", par, 1.2)
     for r in runs.values():
         assert r.status == "completed", r.reason

@@ -230,10 +230,11 @@ def test_dask_local_cluster_matches_serial(tmp_path):
 
 # ------------------------------------------------------------------ failures
 def test_failed_simulation_gets_finite_penalty(tmp_path, monkeypatch):
-    """The test must reach q = 280 kPa (the true set peaks at about 290 kPa) within 25 increments:
-    with phi_c = 26 deg it cannot, so the driver stops it and the candidate gets penalty +
-    distance to the start; a raising simulation gets the same treatment."""
-    cal = make_case(tmp_path, TWO, run_until={"q_kPa": 280.0}, numerics={"max_increments": 25})
+    """The test must reach q = 280 kPa within 80 increments (the true set gets there in 60, at
+    eps_a = 2.5 %, and reaches 286 kPa at 3 %): with phi_c = 26 deg it cannot (q stays below
+    220 kPa), so the driver stops it and the candidate gets penalty + distance to the start; a
+    raising simulation gets the same treatment."""
+    cal = make_case(tmp_path, TWO, run_until={"q_kPa": 280.0}, numerics={"max_increments": 80})
     prob = load_calibration(cal)
     u0 = OBJ.start_unit(prob)
     u_bad = np.array([(26.0 - 25) / 15, (0.9669 - 0.85) / 0.3])

@@ -80,8 +80,9 @@ def test_cyclic_to_liquefaction():
     assert d["u_kPa"].max() > 0.5 * 100  # pore pressure builds up
     # reversals land on the amplitude; where the sample starts to flow, the last
     # landing can keep an overshoot of a few tenths of a kPa
-    assert np.max(np.abs(d["q_kPa"])) <= 25 * 1.01
-    assert np.sum(np.isclose(np.abs(d["q_kPa"]), 25.0, rtol=1e-5)) >= 10
+    amp = 7.0  # configs/cyclic_undrained.yaml
+    assert np.max(np.abs(d["q_kPa"])) <= amp * 1.01
+    assert np.sum(np.isclose(np.abs(d["q_kPa"]), amp, rtol=1e-5)) >= 10  # five cycles and more
     assert s["final_p_kPa"] < 0.5 * 100
 
 

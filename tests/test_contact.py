@@ -99,14 +99,23 @@ def test_vector_form_is_isotropic_in_the_contact_plane(rng):
         assert np.allclose(out[2][0], R @ ref[2][0], rtol=1e-9, atol=1e-14)
 
 
-def test_substeps_converge_to_the_same_state():
+@pytest.mark.parametrize("law,counts", [
+    (("kn_over_fn", "none"), (1, 2, 4, 8, 64)),
+    # the default: hardening over the distance since the reversal, which starts at the floor
+    # 0.01 m (stiff), so first order shows from 8 substeps on (measured: error ratios 0.66, 1.09,
+    # 1.39, 1.62, 1.79, 1.86 from 1 to 64 substeps against 1024)
+    (("m_kr_over_fn", "reversal"), (8, 16, 32, 64, 1024)),
+])
+def test_substeps_converge_to_the_same_state(law, counts):
     """Sub-dividing one increment (contact_substeps) converges at first order to the
     same end state: the backward-Euler return is consistent."""
-    mat = Material.from_params(**HOSTUN)
+    mat = Material.from_params(**HOSTUN, hardening_scale=law[0], hardening_memory=law[1])
     fn, fr, al, f0 = _state(fn=0.1)
+    if law[1] == "reversal":
+        al = np.zeros((1, 4))  # (alpha, alpha_in): a contact at a reversal
     dd = np.array([[1e-4, 1e-3, 0.0]])
     vals = []
-    for n in (1, 2, 4, 8, 64):
+    for n in counts:
         p = C.ContactParams(**{**mat.contact.__dict__, "substeps": n})
         vals.append(_integrate(p, fn, fr, al, f0, dd)[0][0])
     err = [abs(v - vals[-1]) for v in vals[:-1]]
@@ -121,4 +130,5 @@ def test_packed_vector_has_the_kernel_length():
     assert pp.shape == (C.N_PACKED,)
     assert C.MEMORY == C.N_PACKED - 1
     assert pp[C.FLOWLIM] == _params().contractancy_limit
-    assert pp[C.MEMORY] == _params().memory == 0
+    assert pp[C.MEMORY] == _params().memory == 1  # the reversal memory, the default
+    assert _params(hardening_memory="none").packed()[C.MEMORY] == 0

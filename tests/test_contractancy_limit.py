@@ -83,7 +83,7 @@ def test_where_eq_4_is_far_from_the_limit_nothing_changes():
 # a set of the robustness sweep around Table 2's Hostun (every parameter x/3 to 3x): its dense
 # drained test at 400 kPa stopped at eps_a = 0.077 % with a contact past the limit point
 HOSTUN_SWEEP_0 = {"A_d": 1.4792851238046376, "d50_mm": 1.3, "e_ref": 1.0481082262439878, "h": 3.0342610581806273,
-                  "hardening_scale": "kn_over_fn", "kn0_N_per_mm": 928.8311908330536, "krR": 0.13575676561884237,
+                  "hardening_scale": "kn_over_fn", "hardening_memory": "none", "kn0_N_per_mm": 928.8311908330536, "krR": 0.13575676561884237,
                   "lambda": 0.9214752564916324, "n_b": 0.7999593501454663, "n_d": 2.3796806200640623,
                   "ne": 0.022586705356970726, "phi_c_deg": 26.22755672779325, "xi": 0.3086141618366194}
 

@@ -89,14 +89,14 @@ def test_until_q_lands_within_tolerance():
 
 def test_cyclic_reverses_at_targets():
     d = run([{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress", "amplitude_q_kPa": 30,
-              "until": {"cycles": 3}}], numerics={"d_eps": 2e-4}, initial={"p_kPa": 100, "e0": 0.85})
+              "until": {"cycles": 3}}], numerics={"d_eps": 2e-4}, initial={"p_kPa": 100, "e0": 0.60})
     q = d["q_kPa"].to_numpy()
     # reversal rows: local extrema of q
     ext = [i for i in range(1, len(q) - 1) if (q[i] - q[i - 1]) * (q[i + 1] - q[i]) < 0] + [len(q) - 1]
     assert len(ext) == 6  # three cycles: three compression and three extension peaks
     assert np.allclose(np.abs(q[ext]), 30.0, rtol=1e-5)
     assert np.max(np.abs(q)) <= 30.0 * (1 + 1e-5)
-    assert d["u_kPa"].iloc[-1] > 0  # a loose sample (e0 > e_c) builds pore pressure
+    assert d["u_kPa"].iloc[-1] > 0  # undrained cycles build pore pressure, in a dense sample too
     assert d["cycle"].iloc[-1] == 3
 
 
@@ -133,14 +133,19 @@ def test_strain_and_stress_control_agree():
 
 def test_general_step_stress_control_matches_triaxial():
     """A general step with sigma_11 ramped and the rest held reproduces the drained
-    triaxial curve (same path, different increments: agreement within the
-    discretisation error measured for d_eps = 1e-3)."""
-    tri = run([{"kind": "triaxial", "until": {"q_kPa": 150}}], numerics={"d_eps": 2.5e-4})
-    gen = run([{"kind": "general", "increments": 60, "targets": {
-        "sig_11_kPa": 250, "sig_22_kPa": 100, "sig_33_kPa": 100, "sig_23_kPa": 0, "sig_13_kPa": 0,
-        "sig_12_kPa": 0}}])
-    ea = np.interp(gen["q_kPa"], tri["q_kPa"], tri["eps_a"])
-    assert np.allclose(gen["eps_a"], ea, atol=2e-5)
+    triaxial curve: the same path by two first-order discretisations (fixed stress increments,
+    fixed strain increments of 1.25e-5), which agree better as the stress increments shrink
+    (measured: eps_a differs by 3.9e-5 at 60 increments, 5e-6 at 240, of 3.2e-3 at q = 150 kPa)."""
+    tri = run([{"kind": "triaxial", "until": {"q_kPa": 150}}], numerics={"d_eps": 1.25e-5, "step_control": "fixed"})
+    diff = []
+    for n in (60, 240):
+        gen = run([{"kind": "general", "increments": n, "targets": {
+            "sig_11_kPa": 250, "sig_22_kPa": 100, "sig_33_kPa": 100, "sig_23_kPa": 0, "sig_13_kPa": 0,
+            "sig_12_kPa": 0}}])
+        assert gen["q_kPa"].iloc[-1] == pytest.approx(150.0, rel=1e-9)
+        ea = np.interp(gen["q_kPa"], tri["q_kPa"], tri["eps_a"])
+        diff.append(np.max(np.abs(gen["eps_a"] - ea)))
+    assert diff[1] <= 1e-5 and diff[1] < diff[0] / 3
 
 
 def test_failure_is_reported_not_raised():

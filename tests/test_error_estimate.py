@@ -21,7 +21,7 @@ SUBSTEPS = 64
 def _config(scale: str):
     sand = yaml.safe_load(open(C.REPO_SANDS / "hostun.yaml"))
     return C.config_from_dict({
-        "sand": {**sand, "parameters": {**sand["parameters"], "hardening_scale": scale}},
+        "sand": {**sand, "parameters": {**sand["parameters"], "hardening_scale": scale, "hardening_memory": "none"}},
         "numerics": {"bounds_update": "implicit", "bounds_tol": 0.0},
         "tests": [{"name": "dense_p100", "initial": {"p_kPa": 100.0, "e0": 0.60},
                    "steps": [{"kind": "triaxial", "until": {"eps_a": 0.03}}]}]})

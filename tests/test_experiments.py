@@ -627,7 +627,7 @@ def test_cyclic_run_and_plot(tmp_path):
     cfg = tmp_path / "cyc.yaml"
     cfg.write_text(yaml.safe_dump({
         "sand": "hostun", "numerics": {"d_eps": 0.0002},
-        "tests": [{"name": "cyc", "initial": {"e0": 0.85, "p_kPa": 100},
+        "tests": [{"name": "cyc", "initial": {"e0": 0.60, "p_kPa": 100},
                    "steps": [{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
                               "amplitude_q_kPa": 20, "until": {"cycles": 2}}]}]}))
     out, figs = tmp_path / "out", tmp_path / "figs"

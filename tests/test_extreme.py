@@ -65,32 +65,48 @@ def test_completes_with_invariants(case):
     assert res.status == "completed", res.reason
     p0 = (kw.get("initial") or {"p_kPa": 100})["p_kPa"]
     drained_invariants(res.data, p0)
-    assert res.data["q_kPa"].max() > 0.5 * p0  # it sheared
+    # it sheared (at 10 MPa the default law, whose slip to peak grows with the contact force,
+    # reaches q = 0.40 p0 by 5 %; every other case more than 0.5 p0)
+    assert res.data["q_kPa"].max() > (0.3 if case == "p0_10MPa" else 0.5) * p0
+
+
+FORMER_LAW = {"hardening_scale": "kn_over_fn", "hardening_memory": "none"}  # the default until 2026-12-19
 
 
 @pytest.mark.slow
-def test_user_asks_one_percent_increments():
+@pytest.mark.parametrize("law,bounds", [
+    ({}, (0.020, 0.015, 0.012)),
+    (FORMER_LAW, (0.015, 0.006, 0.010)),
+], ids=["default", "kn_over_fn"])
+def test_user_asks_one_percent_increments(law, bounds):
     """d_eps = 1 % as the largest increment of adaptive control: the driver shrinks the
-    increments where the local error asks for it.  Against a fine fixed-step run (d_eps =
-    6.25e-5, the convergence study's reference increment; its own max error at the peak is
-    about 0.4 %), the error follows the tolerance as the study found for the default rule:
-    error_tol = 1e-2 gives 0.38 % RMS and 1.24 % max of the peak q (measured; the max sits at
-    the sharp peak at 0.2 % strain), error_tol = 3e-3 gives 0.18 % and 0.69 %.  Asserted: RMS
-    below 0.5 % and max below 1.5 % at 1e-2, max below 1 % at 3e-3, e within 1e-3."""
-    fine = run(numerics={"d_eps": 6.25e-5, "step_control": "fixed"})
-    assert fine.status == "completed"
-    f = fine.data
-    qpk = f["q_kPa"].max()
-    for tol, rms_max, q_max in ((1e-2, 0.005, 0.015), (3e-3, None, 0.01)):
-        big = run(numerics={"d_eps": 0.01, "step_control": "adaptive", "error_tol": tol})
+    increments where the local error asks for it.  The reference: fixed increments of 6.25e-5
+    and 3.125e-5 extrapolated (Richardson, first order: 2 y(d/2) - y(d)); the 6.25e-5 run alone
+    is 0.72 % (default law) and 0.58 % (kn_over_fn, at its sharp peak at 0.2 %) off it in q, as
+    much as the errors measured here.  Measured, max and RMS of q against the peak:
+    error_tol = 1e-2 gives 1.76 % and 1.14 % (default law; kn_over_fn 1.34 % and 0.47 %),
+    3e-3 gives 1.00 % and 0.66 % (0.86 % and 0.27 %).  Asserted: at 1e-2 max and RMS below
+    bounds[0] and bounds[1]; at 3e-3 max below bounds[2] and below 3/4 of its value at 1e-2
+    (the error follows the tolerance); e within 1e-3."""
+    coarse = run(numerics={"d_eps": 6.25e-5, "step_control": "fixed"}, **law)
+    fine = run(numerics={"d_eps": 3.125e-5, "step_control": "fixed", "max_increments": 20000}, **law)
+    assert coarse.status == fine.status == "completed"
+    ea = coarse.data["eps_a"].to_numpy()
+    q_ref = 2 * np.interp(ea, fine.data["eps_a"], fine.data["q_kPa"]) - coarse.data["q_kPa"].to_numpy()
+    e_ref = 2 * np.interp(ea, fine.data["eps_a"], fine.data["e"]) - coarse.data["e"].to_numpy()
+    qpk = q_ref.max()
+    q_max = {}
+    for tol in (1e-2, 3e-3):
+        big = run(numerics={"d_eps": 0.01, "step_control": "adaptive", "error_tol": tol}, **law)
         assert big.status == "completed"
         b = big.data
-        assert len(b) < len(f) / 4  # it did not just take small increments everywhere
-        dq = np.interp(b["eps_a"], f["eps_a"], f["q_kPa"]) - b["q_kPa"]
-        assert np.max(np.abs(dq)) < q_max * qpk
-        if rms_max is not None:
-            assert np.sqrt(np.mean(dq**2)) < rms_max * qpk
-        assert np.max(np.abs(np.interp(b["eps_a"], f["eps_a"], f["e"]) - b["e"])) < 1e-3
+        assert len(b) < len(ea) / 4  # it did not just take small increments everywhere
+        dq = np.interp(b["eps_a"], ea, q_ref) - b["q_kPa"]
+        q_max[tol] = np.max(np.abs(dq)) / qpk
+        if tol == 1e-2:
+            assert q_max[tol] < bounds[0] and np.sqrt(np.mean(dq**2)) < bounds[1] * qpk
+        assert np.max(np.abs(np.interp(b["eps_a"], ea, e_ref) - b["e"])) < 1e-3
+    assert q_max[3e-3] < bounds[2] and q_max[3e-3] < 0.75 * q_max[1e-2]
 
 
 @pytest.mark.slow
@@ -104,20 +120,23 @@ def test_fixed_one_percent_increments_stay_finite_and_drained():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", ["kn0_x0.001", "kn0_x1000", "p0_1kPa", "e0_1.1", "e0_1.1_unlimited"])
+@pytest.mark.parametrize("case", ["kn0_x0.001", "kn0_x1000", "p0_1kPa", "e0_1.1", "e0_1.1_unlimited",
+                                  "e0_1.1_unlimited_default_law"])
 def test_failures_are_typed_and_located(case):
     """Cases at the edge of the solver, each with its measured outcome: the first four
     complete with the drained invariants; e0 = 1.1 with Eq. 4's compaction unlimited
-    (contractancy_limit: none) stops at 0.19 % strain (a contact return that does not converge,
-    also in 16 substeps) with the step, strain, state and reason of its last finite row.  With
-    the contractancy limit (the default) the same test completes.  A solver change that alters
-    an outcome fails here: move the case then."""
+    (contractancy_limit: none) under the former default hardening law (kn_over_fn, no memory)
+    stops at 0.19 % strain (a contact return that does not converge, also in 16 substeps) with
+    the step, strain, state and reason of its last finite row; under the default law it
+    completes.  With the contractancy limit (the default) the test completes.  A solver change
+    that alters an outcome fails here: move the case then."""
     # e0 = 1.1, far looser than critical: contacts lose their normal force to plastic
     # contraction, where a return without the limit may have no solution; 3 cut-backs bound its cost
     loose = dict(initial={"p_kPa": 100, "e0": 1.1}, numerics={"max_cutbacks": 3})
     kw = {"kn0_x0.001": dict(kn0_N_per_mm=0.417), "kn0_x1000": dict(kn0_N_per_mm=417000.0),
           "p0_1kPa": dict(initial={"p_kPa": 1, "e0": 0.6}), "e0_1.1": loose,
-          "e0_1.1_unlimited": dict(loose, contractancy_limit="none")}[case]
+          "e0_1.1_unlimited": dict(loose, contractancy_limit="none", **FORMER_LAW),
+          "e0_1.1_unlimited_default_law": dict(loose, contractancy_limit="none")}[case]
     res = run(**{"numerics": {}, **kw})
     p0 = (kw.get("initial") or {"p_kPa": 100})["p_kPa"]
     if case == "e0_1.1_unlimited":
@@ -158,9 +177,12 @@ def test_loose_undrained_ends_on_the_critical_state_line():
     (measured; the solver's jitter at the singular critical state), 3 % allowed.  The
     model's own steady state is measured at 1.57 kPa, q/p = 1.29: its contact-scale critical
     state (e_c of the mean contact force) is not exactly the macro line, so 15 % is allowed.
+    On the way, the default hardening law passes a minimum of p = 0.56 kPa at eps_a = 0.19 %
+    and recovers (a limited liquefaction, then dilation to the steady state), so the
+    liquefaction threshold is lowered to 0.1 kPa here; over the last 5 % p varies by 0.7 %.
     (Fixed increments of 5e-4 overshoot this steady state and oscillate across the 1 kPa
     threshold; adaptive increments follow it.)"""
-    res = run(initial={"p_kPa": 200, "e0": 0.95}, steps=UNDRAINED, numerics={})
+    res = run(initial={"p_kPa": 200, "e0": 0.95}, steps=UNDRAINED, numerics={"liquefaction_p_kPa": 0.1})
     assert res.status == "completed", res.reason
     d = res.data
     late = d[d["eps_a"] >= 0.15]
@@ -174,9 +196,10 @@ def test_loose_undrained_ends_on_the_critical_state_line():
 def test_fifty_undrained_cycles():
     """Dense Hostun, 50 undrained stress-controlled cycles of q = +-40 kPa from p0 = 100 kPa:
     all 50 run, isochoric, q reverses at its amplitude, and the mean stress at the end of
-    each cycle falls monotonically (pore pressure builds up cycle by cycle; measured
-    98.8 -> 38.4 kPa)."""
-    res = run(numerics={}, steps=[{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
+    each cycle does not rise (pore pressure builds up; measured with the default law:
+    53.1, 42.6, 42.1 kPa after the first three cycles, then a steady cycle at 42.06 kPa,
+    in 5764 increments; with kn_over_fn 98.8 -> 38.4 kPa, falling in every cycle)."""
+    res = run(numerics={"max_increments": 20000}, steps=[{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
                                    "amplitude_q_kPa": 40, "until": {"cycles": 50, "liquefaction": True}}])
     assert res.status == "completed", res.reason
     d = res.data
@@ -184,7 +207,7 @@ def test_fifty_undrained_cycles():
     assert np.max(np.abs(d["eps_v"])) < 1e-12
     assert np.max(np.abs(d["q_kPa"])) == pytest.approx(40.0, rel=1e-5)
     ends = d.groupby("cycle")["p_kPa"].last().to_numpy()
-    assert np.all(np.diff(ends) < 0) and ends[-1] < 0.6 * 100
+    assert np.all(np.diff(ends) < 1e-6 * 100) and ends[-1] < 0.6 * 100
 
 
 def _capped(ocr):
@@ -209,7 +232,8 @@ def test_cap_near_its_limit_isotropic():
 @pytest.mark.slow
 def test_cap_near_its_limit_in_shear():
     """The same cap in drained shear stops typed and located at its last finite row (measured:
-    at 1.2 % strain, a contact return that does not converge), the rows kept drained;
+    at 4.3 % strain, a contact return that does not converge; the reversal memory's distance at
+    the cap's tip, where r_ef = 0, once raised a division by zero here), the rows kept drained;
     3 cut-backs bound its cost.  Should the solver come to complete it, make this the
     drained invariants of a completed run."""
     res = run(sand=_capped(1.05), numerics={"max_cutbacks": 3})

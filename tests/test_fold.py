@@ -72,7 +72,7 @@ def test_a_contact_inside_its_yield_surface_is_not_softening():
 KARLSRUHE_20 = {"kn0_N_per_mm": 496.2076670777175, "ne": 0.04, "krR": 0.26, "phi_c_deg": 30.29813326150179,
                 "e_ref": 1.1514200799167156, "lambda": 0.2251463496383845, "xi": 0.8859419693239033,
                 "n_b": 2.540919207502157, "n_d": 1.4851359259337187, "A_d": 4.0140889470805075,
-                "h": 2.810111125886122, "hardening_scale": "kn_over_fn", "d50_mm": 0.14}
+                "h": 2.810111125886122, "hardening_scale": "kn_over_fn", "hardening_memory": "none", "d50_mm": 0.14}
 
 
 @pytest.mark.slow

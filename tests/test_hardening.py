@@ -115,12 +115,15 @@ def test_every_scale_is_a_config_option_and_packed_code():
         Material.from_params(**base, hardening_scale="kn_over_f")
 
 
-def test_equivalent_scales_give_the_same_material_point():
+@pytest.mark.parametrize("memory", ["none", "reversal"])
+def test_equivalent_scales_give_the_same_material_point(memory):
     """kr_over_fn with h / k_rR and m_kr_over_fn with h / (m k_rR) are kn_over_fn with h; per_d50
-    with h d50 is none with h (the study calibrates each family once)."""
-    from .conftest import HOSTUN
+    with h d50 is none with h (the study calibrates each family once); with or without the
+    reversal memory, which divides every scale by the same distance."""
+    from .conftest import HOSTUN as base
     from .helpers import drained_triaxial
-    ref = drained_triaxial(Material.from_params(**HOSTUN), 100.0, 0.6, 2e-3, 10)
+    HOSTUN = {**base, "hardening_memory": memory}
+    ref = drained_triaxial(Material.from_params(**{**HOSTUN, "hardening_scale": "kn_over_fn"}), 100.0, 0.6, 2e-3, 10)
     h, krR, m, d50 = HOSTUN["h"], HOSTUN["krR"], HOSTUN.get("m", 0.01), HOSTUN["d50_mm"]
     for scale, hh in (("kr_over_fn", h / krR), ("m_kr_over_fn", h / (m * krR))):
         other = drained_triaxial(Material.from_params(**{**HOSTUN, "hardening_scale": scale, "h": hh}), 100.0, 0.6, 2e-3, 10)
@@ -143,7 +146,7 @@ def test_m_kr_over_fn_gives_the_paper_hostun_dense_test_a_sand_like_peak():
     sand = yaml.safe_load(open(C.REPO_SANDS / "hostun.yaml"))
     peaks = {}
     for scale in ("m_kr_over_fn", "kn_over_fn"):
-        sand["parameters"]["hardening_scale"] = scale
+        sand["parameters"].update(hardening_scale=scale, hardening_memory="none")
         cfg = C.config_from_dict({"sand": sand, "tests": [{
             "name": "dense", "initial": {"p_kPa": 100, "e0": 0.55},
             "steps": [{"kind": "triaxial", "drainage": "drained", "direction": "compression",
@@ -157,6 +160,42 @@ def test_m_kr_over_fn_gives_the_paper_hostun_dense_test_a_sand_like_peak():
             assert 0.015 <= ea[i] <= 0.08
             assert q[-1] < 0.95 * q[i]
     assert peaks["kn_over_fn"] < 0.005
+
+
+@pytest.mark.slow
+def test_the_default_law_gives_the_paper_programmes_sand_like_curves():
+    """Issue criteria for the paper's Table 2 programmes at the defaults (h as printed, the
+    default hardening law): `configs/hostun_drained.yaml` and `configs/cambria_drained.yaml`
+    complete; the dense Hostun tests (e0 <= 0.60, p0 <= 200 kPa) peak at 1.5-8 % and soften;
+    the loose ones (e0 = 0.722, p0 >= 400 kPa) have 0.5 <= q(5 %)/q(20 %) <= 0.9; every Cambria
+    test peaks at 1.5-8 %; at each pressure Cambria at omega = 0 deg has the larger q at 1 %
+    (Karlsruhe's dense tests peak at 5.9-8.5 %, its loose q(5 %)/q(20 %) = 0.76-0.79).
+    Measured: dense peaks 2.2 % and 4.8 %, loose ratios 0.60-0.81, Cambria peaks 1.8-2.8 %."""
+    from granlab import config as C
+    from granlab.driver import run_test
+
+    res = {}
+    for name in ("hostun_drained", "cambria_drained"):
+        cfg = C.load_config(C.REPO_SANDS.parent / f"{name}.yaml")
+        for t in cfg.tests:
+            r = run_test(cfg, t)
+            assert r.status == "completed", (t.name, r.reason)
+            res[t.name] = (t, r.data)
+    for name, (t, d) in res.items():
+        q, ea = d["q_kPa"].to_numpy(), d["eps_a"].to_numpy()
+        i = int(np.argmax(q))
+        p0, e0 = t.initial.p_kPa, t.initial.e0
+        if name.startswith("hostun") and e0 <= 0.60 and p0 <= 200:
+            assert 0.015 <= ea[i] <= 0.08 and q[-1] < 0.95 * q[i], name
+        if name.startswith("hostun") and e0 == pytest.approx(0.722) and p0 >= 400:
+            ratio = np.interp(0.05, ea, q) / np.interp(0.20, ea, q)
+            assert 0.5 <= ratio <= 0.9, (name, ratio)
+        if name.startswith("cambria"):
+            assert 0.015 <= ea[i] <= 0.08, name
+    for p in (50, 100, 200, 400):
+        q1 = {w: np.interp(0.01, res[f"cambria_p{p}_w{w}"][1]["eps_a"], res[f"cambria_p{p}_w{w}"][1]["q_kPa"])
+              for w in (0, 90)}
+        assert q1[0] > q1[90], p
 
 
 def _shear_path(scale, h, slips, al0, memory="none"):
@@ -232,7 +271,7 @@ def test_reversal_memory_states_carry_alpha_in_across_a_strain_reversal():
     N = st.fn.size
     assert st.al.shape == (N, 4)
     np.testing.assert_array_equal(st.al[:, 2:], st.al[:, :2])
-    assert Material.from_params(**HOSTUN).initial_state(sig0, 0.6).al.shape == (N, 2)
+    assert Material.from_params(**HOSTUN, hardening_memory="none").initial_state(sig0, 0.6).al.shape == (N, 2)
     de = 2e-5 * np.array([1.0, -0.5, -0.5, 0.0, 0.0, 0.0])
     q, moved_after = [], 0
     for k in range(200):

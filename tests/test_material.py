@@ -31,7 +31,7 @@ def test_constraints_hold_at_every_increment(nv_update):
         assert np.max(np.abs(f - f_loc)) <= 2e-9 * np.mean(prev.fn)
         eps = np.einsum("aij,aj->i", cp.G, st.dd_last)
         assert np.allclose(eps, st.deps_last, rtol=0, atol=1e-13)
-        F = np.hypot(*(st.fr - st.fn[:, None] * st.al).T) / (hostun.params.m * st.fn)
+        F = np.hypot(*(st.fr - st.fn[:, None] * st.al[:, :2]).T) / (hostun.params.m * st.fn)
         assert np.all(F <= 1.0 + 1e-9)
     assert np.any(np.isclose(F, 1.0, rtol=0, atol=1e-9))  # plastic contacts on the surface
     assert out[-1, 2] > 100.0  # it did shear
@@ -78,10 +78,10 @@ def test_objectivity_fabric_rotation():
 
 @pytest.mark.slow
 def test_dense_hostun_through_peak_to_critical_state():
-    """Dense Hostun (Table 2, e0 = 0.55, p0 = 100 kPa), drained to 25 %: passes its peak
+    """Dense Hostun (Table 2, e0 = 0.55, p0 = 100 kPa), drained to 30 %: passes its peak
     and ends near the critical state (q/p and e nearly stationary)."""
     mat = Material.from_params(**HOSTUN)
-    out = drained_triaxial(mat, 100.0, 0.55, 1e-3, 250)
+    out = drained_triaxial(mat, 100.0, 0.55, 2.5e-4, 1200)
     q, e, p = out[:, 2], out[:, 3], out[:, 1]
     ipk = int(np.argmax(q))
     assert 0 < ipk < len(q) - 50
@@ -89,7 +89,8 @@ def test_dense_hostun_through_peak_to_critical_state():
     assert e[-1] > e[0]  # dilation
     # approach to the critical state: over the last 5 % of strain, q changes at less
     # than a tenth of the rate it had on the softening branch (peak to 10 %); e
-    # approaches more slowly (measured: 14 % of its softening-branch rate at 25 %)
+    # approaches more slowly (measured with the default law, which peaks at 2.3 %: q at 6 %
+    # and e at 9 % of their softening-branch rates at 30 %; at 25 % q was still at 11 %)
     ea = out[:, 0]
     soft = (ea >= ea[ipk]) & (ea <= 0.10)
     tail = ea >= ea[-1] - 0.05
@@ -98,10 +99,10 @@ def test_dense_hostun_through_peak_to_critical_state():
     assert rate(e, tail) < 0.2 * rate(e, soft)
     ec = mat.critical_void_ratio(p[-1])
     assert abs(e[-1] - ec) < 0.03
-    # halving the increment (1e-3 -> 5e-4) changes q by less than 1 % of the peak and e by
-    # less than 1e-3 beyond 1 % strain (first-order scheme: the measured changes are
-    # 0.2 % and 1e-4, see test_step_size_convergence)
-    half = drained_triaxial(mat, 100.0, 0.55, 5e-4, 500)
+    # halving the increment (2.5e-4 -> 1.25e-4) changes q by less than 1 % of the peak and e
+    # by less than 1e-3 beyond 1 % strain (first-order scheme; with the default law the
+    # change from 1e-3 to 5e-4 is 2.4 %, see test_step_size_convergence)
+    half = drained_triaxial(mat, 100.0, 0.55, 1.25e-4, 2400)
     m = out[:, 0] >= 0.01
     qh = np.interp(out[m, 0], half[:, 0], half[:, 2])
     eh = np.interp(out[m, 0], half[:, 0], half[:, 3])
@@ -110,35 +111,45 @@ def test_dense_hostun_through_peak_to_critical_state():
 
 
 @pytest.mark.slow
-def test_step_size_convergence():
+@pytest.mark.parametrize("law,steps,dq_max", [
+    ({"hardening_scale": "kn_over_fn", "hardening_memory": "none"}, (1e-3, 5e-4, 2.5e-4), 5e-3),
+    # the default law hardens over a few per cent, with a stiff start after each contact's
+    # reversal: measured orders 0.86 / 0.71 (q / e) at 1e-3 to 2.5e-4, 0.90 / 0.78 at 5e-4 to
+    # 1.25e-4, 0.92 / 0.84 at 2.5e-4 to 6.25e-5, tending to 1; q differs by 0.68 % of its peak
+    # and e by 2.0e-4 from 2.5e-4 to 1.25e-4
+    ({}, (2.5e-4, 1.25e-4, 6.25e-5), 1e-2),
+], ids=["kn_over_fn", "default"])
+def test_step_size_convergence(law, steps, dq_max):
     """Halving the strain increment: dense Hostun (e0 = 0.6, p0 = 100 kPa), drained to 10 %.
 
     The order comes from successive differences, which needs no reference solution:
     for a scheme of order k, |y(d) - y(d/2)| / |y(d/2) - y(d/4)| -> 2^k.  Over eps_a >= 1 %
-    (the first 1 % holds the sharp peak near 0.2 %).  Measured (2026-12-14): against a
-    reference at d_eps = 6.25e-5 the L-inf errors of q were 0.33 %, 0.15 %, 0.066 % of the
-    peak at d_eps = 1e-3, 5e-4, 2.5e-4, and of e 2.5e-4, 1.1e-4, 4.8e-5: first order (1.1-1.2),
-    as expected of the backward-Euler contact return with the critical-state bounds taken
-    at the start of each increment.  (An increment of 2e-3 jumps across the peak in one
-    step and can land on another solution of the softening increment: 4 % error.)"""
-    mat = Material.from_params(**HOSTUN)
+    (with kn_over_fn the first 1 % holds the sharp peak near 0.2 %).  Measured (2026-12-14,
+    kn_over_fn): against a reference at d_eps = 6.25e-5 the L-inf errors of q were 0.33 %,
+    0.15 %, 0.066 % of the peak at d_eps = 1e-3, 5e-4, 2.5e-4, and of e 2.5e-4, 1.1e-4, 4.8e-5:
+    first order (1.1-1.2), as expected of the backward-Euler contact return with the
+    critical-state bounds taken at the start of each increment.  (An increment of 2e-3 jumps
+    across that peak in one step and can land on another solution of the softening increment:
+    4 % error.)"""
+    mat = Material.from_params(**HOSTUN, **law)
     eps_end = 0.10
-    runs = {d: drained_triaxial(mat, 100.0, 0.6, d, int(round(eps_end / d))) for d in (1e-3, 5e-4, 2.5e-4)}
-    grid = runs[1e-3][:, 0]
+    d0, d1, d2 = steps
+    runs = {d: drained_triaxial(mat, 100.0, 0.6, d, int(round(eps_end / d))) for d in steps}
+    grid = runs[d0][:, 0]
     m = grid >= 0.01
 
     def at(d, col):
         return np.interp(grid[m], runs[d][:, 0], runs[d][:, col])
 
-    qpk = runs[2.5e-4][:, 2].max()
-    dq = [np.max(np.abs(at(1e-3, 2) - at(5e-4, 2))) / qpk, np.max(np.abs(at(5e-4, 2) - at(2.5e-4, 2))) / qpk]
-    de = [np.max(np.abs(at(1e-3, 3) - at(5e-4, 3))), np.max(np.abs(at(5e-4, 3) - at(2.5e-4, 3)))]
+    qpk = runs[d2][:, 2].max()
+    dq = [np.max(np.abs(at(d0, 2) - at(d1, 2))) / qpk, np.max(np.abs(at(d1, 2) - at(d2, 2))) / qpk]
+    de = [np.max(np.abs(at(d0, 3) - at(d1, 3))), np.max(np.abs(at(d1, 3) - at(d2, 3)))]
     order_q, order_e = np.log2(dq[0] / dq[1]), np.log2(de[0] / de[1])
     print("successive differences q", dq, "e", de, "orders", order_q, order_e)
     # first order: the ratio of successive differences is 2 (order 0.8-1.4 accepted)
     assert 0.8 < order_q < 1.4 and 0.8 < order_e < 1.4
-    # halving from 1e-3 to 5e-4 changes q by less than 0.5 % of the peak and e by less than 5e-4
-    assert dq[0] < 5e-3 and de[0] < 5e-4
+    # the first halving changes q by less than dq_max of the peak and e by less than 5e-4
+    assert dq[0] < dq_max and de[0] < 5e-4
 
 
 @pytest.mark.parametrize("steps", [

@@ -30,8 +30,9 @@ def test_hardening_scale_none_is_much_softer():
     """Without the k_n/f_n scale the Table 2 set hardly mobilises shear strength
     (measured: q ~ 25 kPa at 2 % instead of a peak near 350 kPa; the scales: docs/model.md
     section 4.3)."""
-    scaled = drained_triaxial(Material.from_params(**HOSTUN), 100.0, 0.6, 1e-3, 20)
-    raw = drained_triaxial(Material.from_params(**{**HOSTUN, "hardening_scale": "none"}), 100.0, 0.6, 1e-3, 20)
+    plain = {**HOSTUN, "hardening_memory": "none"}
+    scaled = drained_triaxial(Material.from_params(**{**plain, "hardening_scale": "kn_over_fn"}), 100.0, 0.6, 1e-3, 20)
+    raw = drained_triaxial(Material.from_params(**{**plain, "hardening_scale": "none"}), 100.0, 0.6, 1e-3, 20)
     assert raw[-1, 2] < 0.2 * scaled[:, 2].max()
     assert raw[-1, 2] > 0
 

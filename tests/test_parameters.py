@@ -43,14 +43,16 @@ def test_a_new_number_field_becomes_a_free_parameter():
 # ------------------------------------------------------------ defaults (docs/model.md 2, 4)
 def test_defaults_of_the_schema_reach_the_contact_law():
     """m = 0.01, V = 1000, X = 0, p_ref = 100 kPa (f_ref = p_ref d50^2), cap off with n = 20 and
-    rho_c = 0.01, hardening scale k_n/f_n, the contractancy limit at a tenth of the loading
-    denominator, when the sand does not set them."""
+    rho_c = 0.01, hardening scale m k_r/f_n with the reversal memory (docs/hardening_scale.md,
+    "The default"), the contractancy limit at a tenth of the loading denominator, when the sand
+    does not set them."""
     mat = Material.from_params(**HOSTUN)
     cp = mat.contact
     assert (cp.m, cp.V, cp.X) == (0.01, 1000.0, 0.0)
     assert cp.f_ref == pytest.approx(100.0e-3 * 1.3**2, rel=1e-15)  # 100 kPa = 0.1 N/mm^2, d50 = 1.3 mm
     assert not cp.cap and cp.n_cap == 20.0 and cp.rho_c == 0.01
-    assert cp.hardening == 1  # kn_over_fn
+    assert cp.hardening == 3  # m_kr_over_fn (granlab.micromech.contact.HARDENING_SCALES)
+    assert cp.memory == 1  # reversal (HARDENING_MEMORIES)
     assert cp.contractancy_limit == 0.1  # loading_denominator: a tenth of the loading denominator kept
     assert (cp.kn0, cp.ne, cp.krR, cp.A_d, cp.h, cp.l) == (417, 0.04, 0.26, 0.66, 5.34, 1.3)
 

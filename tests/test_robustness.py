@@ -21,13 +21,13 @@ KFS_REPRO = {"name": "kfs-repro", "source": "a CMA-ES candidate inside the calib
              "parameters": {"kn0_N_per_mm": 14.49789553, "ne": 0.04, "krR": 0.26,
                             "phi_c_deg": 30.72162978, "e_ref": 1.009445148, "lambda": 0.006370811019,
                             "xi": 0.3998763244, "n_b": 1.935489347, "n_d": 1.647959337,
-                            "A_d": 0.7101882669, "h": 1608.436019, "hardening_scale": "none",
+                            "A_d": 0.7101882669, "h": 1608.436019, "hardening_scale": "none", "hardening_memory": "none",
                             "d50_mm": 0.14}}
 
 
 def _cambria(h=0.626):
     s = copy.deepcopy(CAMBRIA)
-    s["parameters"].update(h=h, hardening_scale="kn_over_fn")
+    s["parameters"].update(h=h, hardening_scale="kn_over_fn", hardening_memory="none")
     return s
 
 
@@ -115,7 +115,7 @@ def test_undrained_critical_state_does_not_chase_round_off_drift():
     it completes, with sigma_2 = sigma_3 to that level and eps_v = 0."""
     # set 5 of the sweep's Karlsruhe design (benchmarks/robustness_sweep.py, seed 2026)
     par = {"A_d": 0.7777415001140758, "d50_mm": 0.14, "e_ref": 0.9319250818341971,
-           "h": 0.06710384040503184, "hardening_scale": "kn_over_fn", "kn0_N_per_mm": 22.968859315186297,
+           "h": 0.06710384040503184, "hardening_scale": "kn_over_fn", "hardening_memory": "none", "kn0_N_per_mm": 22.968859315186297,
            "krR": 0.26, "lambda": 0.4902174183907687, "n_b": 1.308876123186201, "n_d": 1.341141751781106,
            "ne": 0.04, "phi_c_deg": 37.279542945325375, "xi": 0.1983480080962181}
     cfg = C.config_from_dict({"sand": {"name": "sweep-karlsruhe-5", "source": "robustness sweep",

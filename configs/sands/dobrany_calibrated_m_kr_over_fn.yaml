@@ -23,6 +23,7 @@ parameters:
   h: 51.25936971412477
   d50_mm: 0.4641
   hardening_scale: m_kr_over_fn
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -1,7 +1,8 @@
 # Karlsruhe fine sand: a PROVISIONAL set, not a calibration.
 # - critical state line (e_ref, lambda, xi): least-squares fit to the end states (eps_a >= 20 %)
 #   of the drained tests TMD1-25 by experiments/karlsruhe_csl.py (rms 0.023 in e);
-# - contact parameters: Hostun's (paper Table 2), with k_n0 scaled by d50 (0.14 / 1.30) so that
+# - contact parameters: Hostun's (paper Table 2; h under the default hardening law, m_kr_over_fn
+#   with the reversal memory), with k_n0 scaled by d50 (0.14 / 1.30) so that
 #   the elastic moduli K = (N/V) l^2 k_n / 9 stay those of the Hostun set;
 # - d50 = 0.14 mm (Wichtmann & Triantafyllidis 2016).
 # The calibration of this sand (granlab calibrate) replaces it.
@@ -19,6 +20,5 @@ parameters:
   n_d: 2.58
   A_d: 0.66
   h: 5.34
-  hardening_scale: kn_over_fn   # named: configs/calibrate_karlsruhe.yaml gives h in these units
   d50_mm: 0.14
 fabric: {a20: 0.0, a22: 0.0, b22: 0.0}

@@ -1,8 +1,8 @@
-# Karlsruhe fine sand, calibrated, with the hardening scale m_kr_over_fn (h_eff = h m k_r/f_n;
+# Karlsruhe fine sand, calibrated, with the hardening scale m_kr_over_fn without memory (h_eff = h m k_r/f_n;
 # docs/hardening_scale.md, docs/calibration_karlsruhe.md).
 # m_kr_over_fn is kn_over_fn with h multiplied by m k_rR = 0.01 x 0.26 = 0.0026 (m and k_rR are fixed
 # in the calibration), so the calibration of configs/calibrate_karlsruhe.yaml under m_kr_over_fn is
-# the 2400-evaluation calibration under kn_over_fn (configs/sands/karlsruhe_fine_sand_calibrated.yaml)
+# the 2400-evaluation calibration under kn_over_fn (configs/sands/karlsruhe_fine_sand_calibrated_kn_over_fn.yaml)
 # with h = 0.07680197986297756 / 0.0026: the same material to round-off (objective on the eight tests,
 # metric of granlab.analysis.compare: 0.0934764367 under both scales).
 # A fresh 360-evaluation run of the same protocol (docs/hardening_scale/karlsruhe/kn_over_fn/, seed 2026)
@@ -26,6 +26,7 @@ parameters:
   h: 29.539223024222135
   d50_mm: 0.14
   hardening_scale: m_kr_over_fn
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

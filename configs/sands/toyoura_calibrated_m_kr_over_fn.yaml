@@ -24,6 +24,7 @@ parameters:
   h: 1222.5418826049802
   d50_mm: 0.2
   hardening_scale: m_kr_over_fn
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -23,6 +23,7 @@ parameters:
   h: 724.5955819605009
   d50_mm: 0.2
   hardening_scale: none
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -274,7 +274,11 @@ def _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2):
         h_eff = pp[H] * pp[KRR] * kn / fn * u / ab
     if pp[MEMORY] != 0.0:
         # the distance <(alpha - alpha_in).s>, floored smoothly (C1): (<d>^2 + floor^2)^(1/2)
-        dist = ((a1 - ai1) * q1 + (a2 - ai2) * q2) / r_ef
+        # (r_ef = 0 at the cap's tip, where q = r_ef s = 0 and the rate vanishes whatever h_eff)
+        if r_ef == 0.0:
+            dist = 0.0 * q1
+        else:
+            dist = ((a1 - ai1) * q1 + (a2 - ai2) * q2) / r_ef
         if dist.real < 0.0:
             dist = 0.0 * dist
         floor = REVERSAL_FLOOR * pp[M]

@@ -248,7 +248,6 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
             return FALLBACK
         step = 1.0
         tm = np.inf
-        tstep = 0.0
         for _ls in range(6):
             for a in range(N):
                 for i in range(3):
@@ -270,7 +269,6 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
             m_t = _merit(L, G, sigma, ddt, dst, det, t_fn, t_fr, ct, fscale, escale, mixed, M, Nm, b, rw, Rt)
             if m_t < tm:
                 tm = m_t
-                tstep = step
                 o_dd[:, :] = ddt
                 o_dsig[:] = dst
                 o_deps[:] = det
@@ -282,7 +280,11 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
             if m_t < (1.0 - 1e-4 * step) * merit or m_t <= tol:
                 break
             step *= 0.5
-        if not (tm < merit and tstep >= 0.25):
+        # a Newton step cut hard (below 1/4) that still lowers the merit is taken: where a
+        # contact switches between elastic and plastic inside the step (near a peak), the next
+        # linearization is on the right side of the switch; the general solver takes over where
+        # nothing along the direction lowers the merit, or the Newton stalls
+        if not tm < merit:
             return FALLBACK  # the general solver tries the minimum-norm direction
         dd[:, :] = o_dd
         dsig[:] = o_dsig

@@ -18,6 +18,7 @@ parameters:
   h: 0.37386520349068103
   d50_mm: 0.14
   hardening_scale: kr_over_fn
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -18,6 +18,7 @@ parameters:
   h: 37.3865203490681
   d50_mm: 0.14
   hardening_scale: m_kr_over_fn
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -18,6 +18,7 @@ parameters:
   h: 75.45193764079646
   d50_mm: 0.14
   hardening_scale: per_d50
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -14,6 +14,7 @@ parameters:
   h: 538.9424117199746
   d50_mm: 0.4641
   hardening_scale: none
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -15,6 +15,7 @@ parameters:
   h: 1400.0
   d50_mm: 0.14
   hardening_scale: none
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -23,6 +23,7 @@ parameters:
   h: 322.78825417186556
   d50_mm: 0.4641
   hardening_scale: none
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

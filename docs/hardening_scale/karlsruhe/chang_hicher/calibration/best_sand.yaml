@@ -24,6 +24,7 @@ parameters:
   h: 0.05329415142123702
   d50_mm: 0.14
   hardening_scale: chang_hicher
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -24,6 +24,7 @@ parameters:
   h: 0.09720495290757707
   d50_mm: 0.14
   hardening_scale: kn_over_fn
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0

@@ -24,6 +24,7 @@ parameters:
   h: 538.9424117199746
   d50_mm: 0.14
   hardening_scale: none
+  hardening_memory: none
 fabric:
   a20: 0.0
   a22: 0.0
