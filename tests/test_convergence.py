@@ -51,8 +51,32 @@ def test_convergence_command(tmp_path):
     assert np.allclose(df["int_err_q_max"], df["err_q_max"])
     assert (out / "work_precision_small.png").stat().st_size > 5000
     ref = json.loads((out / "reference.json").read_text())["small"]
-    # the reference checked against itself at twice its increment: smaller than any setting
-    assert ref["self_check_2x_d_eps"]["err_q_max"] < tri["err_q_max"].min()
+    # the fine run is off the extrapolated reference by less than any setting is
+    assert ref["extrapolated"] and ref["fine_run_error"]["err_q_max"] < tri["err_q_max"].min()
     assert "fastest setting" in r.output
     rep = (out / "report.md").read_text()
     assert "### small" in rep and "adaptive 0.01" in rep
+
+
+def test_richardson_reference_removes_a_first_order_error():
+    """y(d) = y* + c d (a first-order scheme's leading error) at d and 2 d: the extrapolation
+    2 y(d) - y(2 d) gives y* at the fine run's strains, and the fine run alone beyond the
+    coarse run's last strain."""
+    from types import SimpleNamespace
+
+    from granlab.analysis.convergence import extrapolated
+
+    d = 1e-3
+    x = np.arange(0.0, 0.05 + d / 2, d)
+    exact = {"q_kPa": 100.0 + 3000.0 * x, "e": 0.6 - 0.5 * x}
+
+    def run_at(step, xs):
+        return SimpleNamespace(data=pd.DataFrame({"eps_a": xs, **{k: np.interp(xs, x, v) + 7.0 * step * (1 + 9 * (k == "q_kPa"))
+                                                                  for k, v in exact.items()}}))
+
+    fine, coarse = run_at(d, x), run_at(2 * d, x[:-10:2])
+    ref = extrapolated(fine, coarse).data
+    inside = x <= x[:-10:2][-1]
+    for k, v in exact.items():
+        assert np.allclose(ref[k][inside], v[inside], rtol=0, atol=1e-9)
+        assert np.allclose(ref[k][~inside], fine.data[k][~inside], rtol=0, atol=0)

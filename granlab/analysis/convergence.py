@@ -1,9 +1,12 @@
 """Numerical error against run time (work-precision) for the tests of a config.
 
 For each test: a reference solution (a fine increment, a high-order Lebedev rule, a tight
-equilibrium tolerance), checked by a second reference at twice the increment (the
-difference of the two is reported: a first-order scheme's reference error is about that
-difference), then a sweep over direction rule x (fixed increment sizes, and adaptive
+equilibrium tolerance) and a second one at twice the increment, combined by Richardson
+extrapolation for a first-order scheme, y_ref = 2 y(d) - y(2d), which removes the leading
+error term (the fine run alone is as far from the converged curve as it is from the run at
+twice its increment, up to 0.4-0.7 % of q at a peak: as much as the errors of the settings
+it is meant to measure); the difference of the fine run from the extrapolation is reported
+as its own error.  Then a sweep over direction rule x (fixed increment sizes, and adaptive
 increments at several error tolerances), and over the equilibrium tolerance at the
 config's own numerics.  Errors of a setting, at its own output increments against
 the reference interpolated in axial strain:
@@ -80,26 +83,63 @@ def errors(res, ref) -> dict:
     return out
 
 
+class _Curve:
+    """The columns of a reference curve that `errors` reads (eps_a, q_kPa, e)."""
+
+    def __init__(self, data: pd.DataFrame):
+        self.data = data
+
+
+def extrapolated(fine, coarse) -> _Curve:
+    """Richardson extrapolation of two runs of a first-order scheme at increments d (fine) and
+    2 d (coarse): 2 y(d) - y(2 d) for q and e at the fine run's axial strains, over the strain
+    range the coarse run covers (the fine run alone beyond it)."""
+    x, xc = fine.data["eps_a"].to_numpy(), coarse.data["eps_a"].to_numpy()
+    sgn = -1.0 if x[-1] < 0 else 1.0
+    order = np.argsort(sgn * xc, kind="stable")
+    inside = sgn * x <= sgn * xc[order][-1]
+    out = {"eps_a": x}
+    for name in ("q_kPa", "e"):
+        y = fine.data[name].to_numpy()
+        yc = np.interp(sgn * x, sgn * xc[order], coarse.data[name].to_numpy()[order])
+        out[name] = np.where(inside, 2.0 * y - yc, y)
+    return _Curve(pd.DataFrame(out))
+
+
+def _reference(cfg, test, d_eps: float, tight: dict):
+    """(Richardson-extrapolated reference, the fine run, its run time [s], the fine run's error
+    against the extrapolation) for the numerics ``tight`` at d_eps and 2 d_eps; (None, ...) where
+    the fine run fails; the fine run itself where the coarse one fails."""
+    fine, t = _run(cfg, test, 1, d_eps=d_eps, **tight)
+    if not fine.completed:
+        return None, fine, t, {}
+    coarse, _ = _run(cfg, test, 1, d_eps=2 * d_eps, **tight)
+    if not coarse.completed:
+        return fine, fine, t, {}
+    ref = extrapolated(fine, coarse)
+    return ref, fine, t, errors(fine, ref)
+
+
 def study(cfg: C.Config, sweep: Sweep, log=print) -> tuple[pd.DataFrame, dict]:
     """Run the sweep on every test of cfg: (one row per test and setting with its errors, run time [s] and
     increments; test name -> its reference (rule, d_eps, time_s [s], self check at twice d_eps))."""
     rows, refs = [], {}
     for test in cfg.tests:
-        log(f"{test.name}: reference ({sweep.reference_rule}, d_eps {sweep.reference_d_eps:g})")
+        log(f"{test.name}: reference ({sweep.reference_rule}, d_eps {sweep.reference_d_eps:g} and twice it, "
+            "extrapolated)")
         tight = dict(rule=sweep.reference_rule, step_control="fixed", equilibrium_tol=1e-11, control_tol=1e-9)
-        ref, t_ref = _run(cfg, test, 1, d_eps=sweep.reference_d_eps, **tight)
-        if not ref.completed:
-            raise RuntimeError(f"{test.name}: the reference did not complete: {ref.reason}")
-        ref2, _ = _run(cfg, test, 1, d_eps=2 * sweep.reference_d_eps, **tight)
-        check = errors(ref2, ref) if ref2.completed else {}
+        ref, fine, t_ref, check = _reference(cfg, test, sweep.reference_d_eps, tight)
+        if ref is None:
+            raise RuntimeError(f"{test.name}: the reference did not complete: {fine.reason}")
         refs[test.name] = dict(rule=sweep.reference_rule, d_eps=sweep.reference_d_eps, time_s=t_ref,
-                               self_check_2x_d_eps=check)
+                               extrapolated=ref is not fine, fine_run_error=check)
         # per rule, a reference of the same rule: the error of a setting against it is the
         # time-integration (and solver) error alone, without the direction-rule error
         same = {}
         for r in dict.fromkeys(sweep.rules + (cfg.numerics.rule,)):
-            rr, _ = _run(cfg, test, 1, d_eps=sweep.reference_d_eps, **{**tight, "rule": r})
-            if rr.completed:
+            rr = ref if r == sweep.reference_rule else _reference(cfg, test, sweep.reference_d_eps,
+                                                                   {**tight, "rule": r})[0]
+            if rr is not None:
                 same[r] = rr
         etol = cfg.numerics.equilibrium_tol
         settings = [(r, "fixed", d, None, etol) for r in sweep.rules for d in sweep.d_eps]
@@ -183,11 +223,13 @@ def report_markdown(df: pd.DataFrame, refs: dict, target: float, reference_rule:
     out = []
     for test, d in df.groupby("test", sort=False):
         ref = refs.get(test, {})
-        chk = ref.get("self_check_2x_d_eps", {})
+        chk = ref.get("fine_run_error", {})
+        how = ("extrapolated (Richardson, first order) from fixed d_eps = {d} and twice it" if ref.get("extrapolated")
+               else "fixed d_eps = {d} (the run at twice it failed: not extrapolated)").format(d=ref.get("d_eps"))
         out += [f"### {test}", "",
-                f"Reference: {ref.get('rule')}, fixed d_eps = {ref.get('d_eps')}, tolerances 1e-11 / 1e-9 "
-                f"({ref.get('time_s', float('nan')):.1f} s); the same at twice its increment differs by "
-                f"{pct(chk.get('err_q_max'))} % (q, max) and {pct(chk.get('err_e_max'))} % (e, max).", "",
+                f"Reference: {ref.get('rule')}, {how}, tolerances 1e-11 / 1e-9 "
+                f"({ref.get('time_s', float('nan')):.1f} s for the fine run); the fine run alone is "
+                f"{pct(chk.get('err_q_max'))} % (q, max) and {pct(chk.get('err_e_max'))} % (e, max) off the reference.", "",
                 "| rule | increments | equilibrium tol | run time [s] | steps | q rms [%] | q max [%] | e rms [%] | "
                 f"e max [%] | q max vs {reference_rule} [%] | e max vs {reference_rule} [%] |",
                 "|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -6,8 +6,12 @@ Where the fast path does not apply, it says so and the caller runs the general s
 (``solve_increment``) from the start, which then gives exactly what it always gave:
 
 * a contact tangent too ill-conditioned to condense, or a singular reduced system;
-* a Newton step that had to be cut below a quarter (the general solver then tries the
-  minimum-norm direction of the bordered system);
+* a Newton direction along which no step of the line search lowers the merit (the general
+  solver then tries the minimum-norm direction of the bordered system).  A step cut below a
+  quarter that lowers the merit is taken here, where the general solver would also try the
+  minimum-norm direction (since 2026-12-19: one increment at the quickstart's peak under the
+  default hardening law, where a contact switches inside the step; both converge to the same
+  increment within the equilibrium tolerance);
 * any failure (a contact return, no convergence): the general solver reproduces it with its
   located message;
 * a reduced compliance too ill-conditioned for the tangent (status ``BORDERED_TANGENT``):
