@@ -57,7 +57,8 @@ H_BOUNDS = {"kn_over_fn": (0.005, 50.0), "none": (20.0, 1e4),
             # with the reversal memory ('+reversal': hardening_memory reversal): h_eff over the distance
             # travelled since the last reversal, about 0.3 where it matters; the scale's bounds x 0.3
             # (sanisand_b0+reversal: the hardening study's box)
-            "kn_over_fn+reversal": (0.0015, 15.0), "m_kr_over_fn+reversal": (0.6, 3000.0),
+            # (m_kr_over_fn+reversal, the default since 2026-12-19: the box of configs/calibrate_karlsruhe.yaml)
+            "kn_over_fn+reversal": (0.0015, 15.0), "m_kr_over_fn+reversal": (0.2, 2000.0),
             "sanisand_b0+reversal": (1.2, 600.0)}
 
 
