@@ -24,7 +24,8 @@ interrupted calibration continues with granlab calibrate --resume):
   checks that by evaluating the rescaled best set on the eight tests.
 * karlsruhe_mixed: the second protocol for three families (kn, knr, slip): the eight drained tests
   and one undrained test (TMU3, scored on q and p), the same budget and seed; the same validation.
-* pressure: strain to peak of TMD16-25 and q(5 %)/q(20 %) of TMD1-5, measured and modelled.
+* pressure: strain to peak of TMD16-25 and q(5 %)/q(20 %) of TMD1-5, measured and modelled (the
+  families' calibrated sets, and the default law's committed calibrations, COMMITTED_KARLSRUHE).
 * other_sands: for the candidates named by --other (default: the two best on Karlsruhe), a
   calibration on Toyoura (Verdugo & Ishihara 1996, VI_TMD1-6) and on Dobrany (CID1-3).
 * report: results.md (tables) and figures in --out.
@@ -386,6 +387,11 @@ def measured_figures(path: Path) -> dict:
     return curve_figures(exp)
 
 
+# the default law's calibrations of configs/calibrate_karlsruhe.yaml (docs/calibration_karlsruhe.md)
+COMMITTED_KARLSRUHE = {"default, 2400 evaluations": "karlsruhe_fine_sand_calibrated.yaml",
+                       "default, k_rR and n_e free, 2400": "karlsruhe_fine_sand_calibrated_krR_ne.yaml"}
+
+
 def stage_pressure(out: Path) -> None:
     f = out / "pressure.csv"
     old = pd.read_csv(f) if f.exists() else None
@@ -398,8 +404,10 @@ def stage_pressure(out: Path) -> None:
         if t.name in tests and "measured" not in have:
             m = measured_figures(cfg.experiment_path(t))
             rows.append(dict(model="measured", test=t.name, p0_kPa=t.initial.p_kPa, e0=t.initial.e0, **m))
-    for fam, (ref, _) in FAMILIES.items():
-        best = out / "karlsruhe" / ref / "calibration" / "best_sand.yaml"
+    # the families' 360-evaluation sets, then the default law's committed calibrations (2400 evaluations)
+    sets = [(ref, out / "karlsruhe" / ref / "calibration" / "best_sand.yaml") for ref, _ in FAMILIES.values()]
+    sets += [(name, ROOT / "configs" / "sands" / f) for name, f in COMMITTED_KARLSRUHE.items()]
+    for ref, best in sets:
         if not best.exists() or ref in have:
             continue
         _, res = run_config(cfg_all, yaml.safe_load(best.read_text()), tests)
