@@ -1,7 +1,8 @@
 # Dobrany sand, drained triaxial compression CID1-3 (SoilModels.com datasets), initial states from
 # the sidecars, sheared to 20 % (measured to 22-26 %).
-# The sand: its calibration with hardening_scale m_kr_over_fn (docs/hardening_scale.md; also
-# configs/sands/*_calibrated_none.yaml).
+# The sand: its calibration with hardening_scale m_kr_over_fn without memory, the best fit of the
+# three calibrated (docs/hardening_scale.md, section 4; also configs/sands/dobrany_calibrated_none.yaml
+# and dobrany_calibrated_m_kr_over_fn_reversal.yaml, the default law's).
 title: Dobrany sand, drained triaxial CID1-3 against the measurements
 sand: dobrany_calibrated_m_kr_over_fn
 numerics:

@@ -1,9 +1,9 @@
 # Toyoura sand, drained triaxial compression (Verdugo & Ishihara 1996, digitised; sigma_1'/sigma_3'
 # and eps_v against eps_a), initial states from the sidecars, sheared to 25 % (measured to 26-32 %).
-# The sand: its calibration with hardening_scale m_kr_over_fn (docs/hardening_scale.md; also
-# configs/sands/*_calibrated_none.yaml).
+# The sand: its calibration with the default hardening law (m_kr_over_fn with the reversal memory;
+# docs/hardening_scale.md, section 4; also configs/sands/toyoura_calibrated_m_kr_over_fn.yaml, _none.yaml).
 title: Toyoura sand, drained triaxial (Verdugo & Ishihara 1996) against the measurements
-sand: toyoura_calibrated_m_kr_over_fn
+sand: toyoura_calibrated_m_kr_over_fn_reversal
 numerics:
   rule: bazant_oh_37
 tests:

@@ -617,7 +617,8 @@ def stage_report(out: Path, cands_other: list[str]) -> None:
     lines += ["", "## Other sands (calibrated)", "", "| sand | candidate | objective | evaluations | failed | best h |",
               "|---|---|---|---|---|---|"]
     for sand_key in OTHER:
-        for cand in cands_other:
+        # every candidate calibrated on the sand so far (those of --other first)
+        for cand in list(dict.fromkeys(list(cands_other) + list(CANDIDATES))):
             hf = out / sand_key / cand / "calibration" / "history.csv"
             if hf.exists():
                 hist = pd.read_csv(hf, comment="#")
