@@ -122,7 +122,8 @@ def _reference(cfg, test, d_eps: float, tight: dict):
 
 def study(cfg: C.Config, sweep: Sweep, log=print) -> tuple[pd.DataFrame, dict]:
     """Run the sweep on every test of cfg: (one row per test and setting with its errors, run time [s] and
-    increments; test name -> its reference (rule, d_eps, time_s [s], self check at twice d_eps))."""
+    increments; test name -> its reference (rule, d_eps, time_s [s] of the fine run, whether it was extrapolated,
+    the fine run's error against it))."""
     rows, refs = [], {}
     for test in cfg.tests:
         log(f"{test.name}: reference ({sweep.reference_rule}, d_eps {sweep.reference_d_eps:g} and twice it, "
