@@ -39,12 +39,12 @@ sys.path.insert(0, str(ROOT))
 
 from granlab import config as C  # noqa: E402
 from granlab.driver import run_test  # noqa: E402
+from granlab.parameters import FORMER_DEFAULT_HARDENING  # noqa: E402
 
 SAND = yaml.safe_load(open(ROOT / "configs" / "sands" / "hostun.yaml"))
 
 
-# the hardening law of (1) until 2026-12-19 (docs/hardening_scale.md, "The default")
-FORMER_LAW = {"hardening_scale": "kn_over_fn", "hardening_memory": "none"}
+FORMER_LAW = FORMER_DEFAULT_HARDENING  # the hardening law of (1) until 2026-12-19
 
 
 def cfg(rule="bazant_oh_37", d_eps=None, eps_end=0.20, step_control=None, law=None, **numerics):

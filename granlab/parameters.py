@@ -57,6 +57,11 @@ class Fabric(_Strict):
     b22: Num = Field(0.0, ge=-1.0, le=1.0, description="fabric parameter b22 of paper Eq. 1 [-]")
 
 
+# the hardening law that was the default until 2026-12-19 (docs/hardening_scale.md, "The default"):
+# the sand parameters that give it back, for the benchmarks and tests that compare with it
+FORMER_DEFAULT_HARDENING = {"hardening_scale": "kn_over_fn", "hardening_memory": "none"}
+
+
 class SandParameters(_Strict):
     """The contact-law and critical-state parameters (docs/model.md section 5)."""
 

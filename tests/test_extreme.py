@@ -10,6 +10,7 @@ import yaml
 
 from granlab import config as C
 from granlab.driver import run_test
+from granlab.parameters import FORMER_DEFAULT_HARDENING
 
 HOSTUN = yaml.safe_load(open(C.REPO_SANDS / "hostun.yaml"))
 CAMBRIA = yaml.safe_load(open(C.REPO_SANDS / "cambria.yaml"))
@@ -70,7 +71,7 @@ def test_completes_with_invariants(case):
     assert res.data["q_kPa"].max() > (0.3 if case == "p0_10MPa" else 0.5) * p0
 
 
-FORMER_LAW = {"hardening_scale": "kn_over_fn", "hardening_memory": "none"}  # the default until 2026-12-19
+FORMER_LAW = FORMER_DEFAULT_HARDENING  # the default until 2026-12-19
 
 
 @pytest.mark.slow

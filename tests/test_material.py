@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from granlab.micromech import Material
+from granlab.parameters import FORMER_DEFAULT_HARDENING
 
 from .conftest import HOSTUN
 from .helpers import drained_triaxial
@@ -112,7 +113,7 @@ def test_dense_hostun_through_peak_to_critical_state():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("law,steps,dq_max", [
-    ({"hardening_scale": "kn_over_fn", "hardening_memory": "none"}, (1e-3, 5e-4, 2.5e-4), 5e-3),
+    (FORMER_DEFAULT_HARDENING, (1e-3, 5e-4, 2.5e-4), 5e-3),
     # the default law hardens over a few per cent, with a stiff start after each contact's
     # reversal: measured orders 0.86 / 0.71 (q / e) at 1e-3 to 2.5e-4, 0.90 / 0.78 at 5e-4 to
     # 1.25e-4, 0.92 / 0.84 at 2.5e-4 to 6.25e-5, tending to 1; q differs by 0.68 % of its peak
