@@ -13,26 +13,28 @@ import numpy as np
 import pytest
 
 from granlab.driver import control
-from granlab.micromech import _kernels, increment
+from granlab.micromech import _kernels, contact, homogenize, increment
 
 ROOT = Path(__file__).resolve().parent.parent
-EXPORTED = [increment.solve_fast, increment.predictors, control._solve6]
+EXPORTED = [increment.solve_fast, increment.predictors, control._solve6, contact._integrate_all,
+            contact._loading_denominator, homogenize.condensed_step_into, homogenize._tangent]
 
 # one quickstart-like test in a child process; prints whether numba was imported and the curve
 RUN = """
 import json, sys
 sys.path.insert(0, {root!r})
-from benchmarks.bench import cfg
+from benchmarks.bench import cfg, general_solver
 from granlab.driver.run import run_test
-c = cfg(); r = run_test(c, c.tests[0])
+c = cfg(); r = run_test(c, c.tests[0], material=general_solver(c) if {general} else None)
 print(json.dumps({{"completed": r.completed, "numba": "numba" in sys.modules,
                   "q": r.column("q_kPa").tolist(), "e": r.column("e").tolist()}}))
 """
 
 
-def _child(tmp_path, **env):
+def _child(tmp_path, general=False, **env):
     full = dict(os.environ, GRANLAB_KERNELS_DIR=str(tmp_path), **env)
-    out = subprocess.run([sys.executable, "-c", RUN.format(root=str(ROOT))], capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-c", RUN.format(root=str(ROOT), general=general)], capture_output=True,
+                         text=True,
                          env=full, timeout=900)
     assert out.returncode == 0, out.stderr[-2000:]
     return json.loads(out.stdout.strip().splitlines()[-1])
@@ -83,8 +85,9 @@ def test_without_a_compiler_the_jit_runs_and_the_build_is_not_retried(tmp_path):
     second = _child(tmp_path, CC="/bin/false")
     assert second == first
     assert failed.stat().st_mtime_ns == stamp and not list(tmp_path.glob("kernels-build-*"))
-    out = subprocess.run([sys.executable, "-c", RUN.format(root=str(ROOT))], capture_output=True, text=True,
-                         env=dict(os.environ, GRANLAB_KERNELS_DIR=str(tmp_path), GRANLAB_KERNELS="aot"), timeout=300)
+    out = subprocess.run([sys.executable, "-c", RUN.format(root=str(ROOT), general=False)], capture_output=True,
+                         text=True, env=dict(os.environ, GRANLAB_KERNELS_DIR=str(tmp_path), GRANLAB_KERNELS="aot"),
+                         timeout=300)
     assert out.returncode != 0 and "GRANLAB_KERNELS=aot: the compiled kernels are not available" in out.stderr
 
 
@@ -100,3 +103,10 @@ def test_the_module_is_built_once_and_runs_without_numba(tmp_path):
     later = _child(tmp_path)
     assert not later["numba"]
     assert first["q"] == jit["q"] == later["q"] and first["e"] == jit["e"]
+    # the general solver's kernels are in the module too: an increment the compiled one hands
+    # over (here every increment) runs without numba, to the compiled path's curve within the
+    # equilibrium tolerance
+    general = _child(tmp_path, general=True)
+    assert general["completed"] and not general["numba"]
+    assert len(general["q"]) == len(later["q"])
+    assert np.allclose(general["q"], later["q"], rtol=1e-6, atol=1e-6)

@@ -945,7 +945,13 @@ def _integrate_one(pp, x, dd_a, ab, ad, n_sub, vg, T, Tacc, Tn, xo, d, wr, wm, w
     return st_all
 
 
-@_jit
+# exported: the general solver (homogenize.solve_increment) integrates through it, so that an
+# increment the compiled one hands over runs without numba where the ahead-of-time module exists
+INTEGRATE_ALL_SIGNATURE = ("i8(f8[::1], f8[::1], f8[:, ::1], f8[:, ::1], f8[::1], f8[:, ::1], f8, f8, f8[::1], "
+                           "f8[:, ::1], f8[:, ::1], f8[::1], f8[:, :, ::1], i8[::1], f8[:, ::1], i8[::1])")
+
+
+@_kernels.jit(export=INTEGRATE_ALL_SIGNATURE, cache=True, nogil=True)
 def _integrate_all(pp, fn, fr, al, fn0, dd, ab, ad, o_fn, o_fr, o_al, o_f0, K, status, V, n_split):
     """All contacts: integrate dd (N, 3) in `SUBSTEPS` equal parts, with the tangent
     K (N, 3, 3) = d(f_n, f_r)/d(delta).  V (N, N_V): starting points of the returns of a
@@ -1016,25 +1022,36 @@ def loading_denominator(pp: np.ndarray, x: np.ndarray, ab: float, ad: float) -> 
     plastic compaction and hardening cancel its elastic stiffness: its force-slip law turns back
     (snap-back), and displacement control cannot continue it (with the contractancy limit,
     `_limited_flow`, R_n is the limited one).  None for the cap or a state off the surface."""
+    r = _loading_denominator(np.ascontiguousarray(pp, dtype=float), np.ascontiguousarray(x, dtype=float),
+                             float(ab), float(ad))
+    return None if np.isnan(r) else float(r)
+
+
+# exported: the failure notes of the general solver (homogenize.limit_note) need it on every
+# increment it cannot solve, also where the driver then cuts the increment and goes on
+@_kernels.jit(export="f8(f8[::1], f8[::1], f8, f8)", cache=True, nogil=True)
+def _loading_denominator(pp, x, ab, ad):
+    """`loading_denominator`'s value, NaN for its None."""
     if pp[CAP] != 0.0 or not x[0] > pp[FFLOOR]:
-        return None
+        return np.nan
     fn = x[0]
-    a = x[3:5]
-    r = x[1:3] / fn - a
-    nr = float(np.hypot(r[0], r[1]))
+    a0, a1 = x[3], x[4]
+    r0, r1 = x[1] / fn - a0, x[2] / fn - a1
+    nr = np.hypot(r0, r1)
     if not nr > 0.0:
-        return None
-    s = r / nr
+        return np.nan
+    s0, s1 = r0 / nr, r1 / nr
     m = pp[M]
     kn = _normal_law(pp, fn)[1]
     kr = pp[KRR] * kn
-    q = m * s
-    ai = x[6:8] if len(x) > 6 else np.zeros(2)
-    h1, h2 = _hardening(pp, fn, kn, a[0], a[1], q[0], q[1], m, ab, ai[0], ai[1])
-    Rn = _limited_flow(pp, _normal_flow(pp, a[0], a[1], q[0], q[1], m, ad), fn, kn, kr, a[0], a[1], q[0], q[1],
+    q0, q1 = m * s0, m * s1
+    ai0 = x[6] if x.shape[0] > 6 else 0.0
+    ai1 = x[7] if x.shape[0] > 7 else 0.0
+    h1, h2 = _hardening(pp, fn, kn, a0, a1, q0, q1, m, ab, ai0, ai1)
+    Rn = _limited_flow(pp, _normal_flow(pp, a0, a1, q0, q1, m, ad), fn, kn, kr, a0, a1, q0, q1,
                        m, h1, h2)[0]
-    delta = kr * m - (a[0] * s[0] + a[1] * s[1] + m) * kn * Rn + fn * (s[0] * h1 + s[1] * h2)
-    return float(delta / (kr * m))
+    delta = kr * m - (a0 * s0 + a1 * s1 + m) * kn * Rn + fn * (s0 * h1 + s1 * h2)
+    return delta / (kr * m)
 
 
 # ------------------------------------------------------------------- the API

@@ -22,6 +22,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _kernels, contact
+from ._kernels import KernelSignatureError
 from .contact import ContactFailure, ContactParams, _solve_small, integrate_with_tangent
 from ..errors import SimulationFailure
 
@@ -263,7 +264,19 @@ def _condensed_step(K, L, G, R, M, Nm, mixed, W):
     return True, dx
 
 
-@_kernels.jit(cache=True, nogil=True)
+@_kernels.jit(export="b1(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], f8[::1], f8[:, ::1], f8[:, ::1], b1, "
+                     "f8[:, ::1], f8[::1])", cache=True, nogil=True)
+def condensed_step_into(K, L, G, R, M, Nm, mixed, W, dx):
+    """`_condensed_step` with the direction written into dx: the general solver's call (exported,
+    so that it runs without numba where the ahead-of-time module exists)."""
+    ok, d = _condensed_step(K, L, G, R, M, Nm, mixed, W)
+    for i in range(dx.shape[0]):
+        dx[i] = d[i]
+    return ok
+
+
+@_kernels.jit(export="b1(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, ::1], f8[:, ::1])",
+              cache=True, nogil=True)
 def _tangent(K, Lc, G, W, D, S):
     """D = S6^-1 (I - U), S = K^-1 (c L D + W (x) 1) (homogenize.solve_increment).
     Returns False where the condensation or the reduced compliance is ill-conditioned."""
@@ -389,6 +402,222 @@ def _reduced_min_norm(J: np.ndarray, rhs: np.ndarray, K: np.ndarray):
     x[iy] = y
     x[ir] = Ainv_r - AinvB @ y
     return x if np.all(np.isfinite(x)) else None
+
+
+MIN_NORM_RCOND = 1e-10  # the rank cut of the minimum-norm solve, relative (as `_direction`'s gelsy)
+
+
+@_kernels.jit(cache=True, nogil=True)
+def _min_norm_lstsq(A, b, rcond, x):
+    """The minimum-norm least-squares solution x of A x = b (A square, overwritten), by
+    one-sided Jacobi (Hestenes) orthogonalization of A's columns: A V = U Sigma, singular
+    values below rcond times the largest cut.  The compiled counterpart of `_direction`'s
+    'min-norm' solve (gelsy) for the small reduced systems of the compiled increment.
+    Returns False where the rotations do not converge or anything is not finite."""
+    n = A.shape[1]
+    m = A.shape[0]
+    V = np.eye(n)
+    converged = False
+    for _sweep in range(60):
+        rotated = False
+        for p in range(n - 1):
+            for q in range(p + 1, n):
+                al = 0.0
+                be = 0.0
+                ga = 0.0
+                for i in range(m):
+                    al += A[i, p] * A[i, p]
+                    be += A[i, q] * A[i, q]
+                    ga += A[i, p] * A[i, q]
+                if ga == 0.0 or abs(ga) <= 1e-15 * np.sqrt(al * be):
+                    continue
+                rotated = True
+                zeta = (be - al) / (2.0 * ga)
+                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + np.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / np.sqrt(1.0 + t * t)
+                sn = c * t
+                for i in range(m):
+                    up = A[i, p]
+                    uq = A[i, q]
+                    A[i, p] = c * up - sn * uq
+                    A[i, q] = sn * up + c * uq
+                for i in range(n):
+                    vp = V[i, p]
+                    vq = V[i, q]
+                    V[i, p] = c * vp - sn * vq
+                    V[i, q] = sn * vp + c * vq
+        if not rotated:
+            converged = True
+            break
+    if not converged:
+        return False
+    sig = np.zeros(n)
+    smax = 0.0
+    for j in range(n):
+        s2 = 0.0
+        for i in range(m):
+            s2 += A[i, j] * A[i, j]
+        sig[j] = np.sqrt(s2)
+        smax = max(smax, sig[j])
+    if not (smax > 0.0 and np.isfinite(smax)):
+        return False
+    for i in range(n):
+        x[i] = 0.0
+    for j in range(n):
+        if sig[j] > rcond * smax:
+            ub = 0.0
+            for i in range(m):
+                ub += A[i, j] * b[i]
+            coef = ub / (sig[j] * sig[j])
+            for i in range(n):
+                x[i] += coef * V[i, j]
+    for i in range(n):
+        if not np.isfinite(x[i]):
+            return False
+    return True
+
+
+@_kernels.jit(cache=True, nogil=True)
+def _min_norm_step(K, Lc, G, W, R, M, Nm, mixed, dx):
+    """`_reduced_min_norm` of the bordered system without forming it (the compiled increment):
+    the contacts with cond_1(K_a) <= MIN_NORM_CONDENSE condensed out, the minimum-norm
+    direction of the row- and column-equilibrated Schur complement on the others and the
+    border (d sigma [, d eps]), the condensed contacts' unknowns from it.  Returns False where
+    `_reduced_min_norm` gives None (fewer than half the contacts condensable: the full system
+    is the general solver's) or the solve fails."""
+    N = K.shape[0]
+    n3 = 3 * N
+    nb = 12 if mixed else 6
+    Kinv = np.empty((N, 3, 3))
+    regular = np.zeros(N, np.bool_)
+    nreg = 0
+    for a in range(N):
+        k = K[a]
+        c00 = k[1, 1] * k[2, 2] - k[1, 2] * k[2, 1]
+        c01 = k[1, 2] * k[2, 0] - k[1, 0] * k[2, 2]
+        c02 = k[1, 0] * k[2, 1] - k[1, 1] * k[2, 0]
+        det = k[0, 0] * c00 + k[0, 1] * c01 + k[0, 2] * c02
+        if not (det != 0.0 and np.isfinite(det)):
+            continue
+        Kinv[a, 0, 0] = c00 / det
+        Kinv[a, 1, 0] = c01 / det
+        Kinv[a, 2, 0] = c02 / det
+        Kinv[a, 0, 1] = (k[0, 2] * k[2, 1] - k[0, 1] * k[2, 2]) / det
+        Kinv[a, 1, 1] = (k[0, 0] * k[2, 2] - k[0, 2] * k[2, 0]) / det
+        Kinv[a, 2, 1] = (k[0, 1] * k[2, 0] - k[0, 0] * k[2, 1]) / det
+        Kinv[a, 0, 2] = (k[0, 1] * k[1, 2] - k[0, 2] * k[1, 1]) / det
+        Kinv[a, 1, 2] = (k[0, 2] * k[1, 0] - k[0, 0] * k[1, 2]) / det
+        Kinv[a, 2, 2] = (k[0, 0] * k[1, 1] - k[0, 1] * k[1, 0]) / det
+        nk = 0.0
+        ni = 0.0
+        for j in range(3):
+            sk = 0.0
+            si = 0.0
+            for i in range(3):
+                sk += abs(k[i, j])
+                si += abs(Kinv[a, i, j])
+            nk = max(nk, sk)
+            ni = max(ni, si)
+        cond = nk * ni
+        if np.isfinite(cond) and cond <= MIN_NORM_CONDENSE:
+            regular[a] = True
+            nreg += 1
+    if nreg < N // 2:
+        return False
+    irr = np.empty(N - nreg, np.int64)
+    k = 0
+    for a in range(N):
+        if not regular[a]:
+            irr[k] = a
+            k += 1
+    ni3 = 3 * irr.shape[0]
+    nr = ni3 + nb
+    S = np.zeros((nr, nr))
+    r = np.zeros(nr)
+    for kk in range(irr.shape[0]):
+        b = irr[kk]
+        for i in range(3):
+            for j in range(3):
+                S[3 * kk + i, 3 * kk + j] = K[b, i, j]
+            for j in range(6):
+                S[3 * kk + i, ni3 + j] = -Lc[b, i, j]
+            if mixed:
+                for j in range(3):
+                    S[3 * kk + i, ni3 + 6 + j] = -W[b, i]
+            r[3 * kk + i] = -R[3 * b + i]
+    for i in range(6):
+        for kk in range(irr.shape[0]):
+            b = irr[kk]
+            for j in range(3):
+                S[ni3 + i, 3 * kk + j] = G[b, i, j]
+        if mixed:
+            S[ni3 + i, ni3 + 6 + i] = -1.0
+        r[ni3 + i] = -R[n3 + i]
+    GK = np.empty((6, 3))
+    for a in range(N):
+        if not regular[a]:
+            continue
+        for i in range(6):
+            for j in range(3):
+                GK[i, j] = G[a, i, 0] * Kinv[a, 0, j] + G[a, i, 1] * Kinv[a, 1, j] + G[a, i, 2] * Kinv[a, 2, j]
+        for i in range(6):
+            for j in range(6):
+                S[ni3 + i, ni3 + j] += GK[i, 0] * Lc[a, 0, j] + GK[i, 1] * Lc[a, 1, j] + GK[i, 2] * Lc[a, 2, j]
+            if mixed:
+                gw = GK[i, 0] * W[a, 0] + GK[i, 1] * W[a, 1] + GK[i, 2] * W[a, 2]
+                for j in range(3):
+                    S[ni3 + i, ni3 + 6 + j] += gw
+            r[ni3 + i] += GK[i, 0] * R[3 * a] + GK[i, 1] * R[3 * a + 1] + GK[i, 2] * R[3 * a + 2]
+    if mixed:
+        for i in range(6):
+            for j in range(6):
+                S[ni3 + 6 + i, ni3 + j] = M[i, j]
+                S[ni3 + 6 + i, ni3 + 6 + j] = Nm[i, j]
+            r[ni3 + 6 + i] = -R[n3 + 6 + i]
+    # row, then column equilibration (as `_direction`)
+    for i in range(nr):
+        mx = 0.0
+        for j in range(nr):
+            mx = max(mx, abs(S[i, j]))
+        ri = 1.0 / max(mx, 1e-300)
+        for j in range(nr):
+            S[i, j] *= ri
+        r[i] *= ri
+    cc = np.empty(nr)
+    for j in range(nr):
+        mx = 0.0
+        for i in range(nr):
+            mx = max(mx, abs(S[i, j]))
+        cc[j] = 1.0 / max(mx, 1e-300)
+        for i in range(nr):
+            S[i, j] *= cc[j]
+    y = np.empty(nr)
+    if not _min_norm_lstsq(S, r, MIN_NORM_RCOND, y):
+        return False
+    for j in range(nr):
+        y[j] *= cc[j]
+    for kk in range(irr.shape[0]):
+        b = irr[kk]
+        for i in range(3):
+            dx[3 * b + i] = y[3 * kk + i]
+    for j in range(nb):
+        dx[n3 + j] = y[ni3 + j]
+    dev = y[ni3 + 6] + y[ni3 + 7] + y[ni3 + 8] if mixed else 0.0
+    rh = np.empty(3)
+    for a in range(N):
+        if not regular[a]:
+            continue
+        for i in range(3):
+            v = -R[3 * a + i] + W[a, i] * dev if mixed else -R[3 * a + i]
+            for j in range(6):
+                v += Lc[a, i, j] * y[ni3 + j]
+            rh[i] = v
+        for i in range(3):
+            dx[3 * a + i] = Kinv[a, i, 0] * rh[0] + Kinv[a, i, 1] * rh[1] + Kinv[a, i, 2] * rh[2]
+    for i in range(dx.shape[0]):
+        if not np.isfinite(dx[i]):
+            return False
+    return True
 
 
 @dataclass(frozen=True)
@@ -553,8 +782,13 @@ class _GeneralIncrement:
         """The Newton direction by static condensation of the contact unknowns (the same
         vector as the bordered LU, at a fraction of its cost), or None where a contact
         tangent is (nearly) singular: the bordered system then takes over."""
+        dx = np.empty(R.shape[0])
+        c = np.ascontiguousarray
         try:
-            ok, dx = _condensed_step(K, self.Lc, self.cp.G, R, self.Mc, self.Nc, self.mixed, self.W)
+            ok = condensed_step_into(c(K), c(self.Lc), self.cp.G, c(R), c(self.Mc, dtype=float),
+                                     c(self.Nc, dtype=float), bool(self.mixed), c(self.W), dx)
+        except KernelSignatureError:  # a call that breaks the kernel's declared signature (tests)
+            raise
         except Exception:  # numba's LinAlgError for an exactly singular reduced system
             return None
         return dx if ok else None

@@ -6,16 +6,21 @@ Where the fast path does not apply, it says so and the caller runs the general s
 (``solve_increment``) from the start, which then gives exactly what it always gave:
 
 * a contact tangent too ill-conditioned to condense, or a singular reduced system;
-* a Newton direction along which no step of the line search lowers the merit (the general
-  solver then tries the minimum-norm direction of the bordered system).  A step cut below a
-  quarter that lowers the merit is taken here, where the general solver would also try the
-  minimum-norm direction (since 2026-12-19: one increment at the quickstart's peak under the
-  default hardening law, where a contact switches inside the step; both converge to the same
-  increment within the equilibrium tolerance);
+* no step along the Newton direction or, where its best step is cut below ``HARD_CUT``, along
+  the minimum-norm one lowers the merit (the general solver then stops with its located
+  failure, or accepts a stall at the round-off floor).  The minimum-norm direction is computed
+  here as the general solver does (``homogenize._min_norm_step``: the well-conditioned contacts
+  condensed out, the equilibrated Schur complement solved for its minimum-norm least-squares
+  solution, by Jacobi rotations instead of LAPACK's gelsy), except where fewer than half the
+  contacts can be condensed: the general solver then solves the full bordered system;
 * any failure (a contact return, no convergence): the general solver reproduces it with its
   located message;
 * a reduced compliance too ill-conditioned for the tangent (status ``BORDERED_TANGENT``):
   the converged increment is kept and only the tangent comes from the bordered system.
+
+The general solver's kernels (the contact returns, the condensed Newton step, the tangent, the
+loading denominator of its failure notes) are in the ahead-of-time module too: an increment
+handed over needs SciPy (its least squares) but not numba.
 """
 
 from __future__ import annotations
@@ -27,7 +32,7 @@ from . import _kernels
 # numba's on-disk cache of solve_fast holds its own copy of the contact kernel: the cache folder
 # is keyed by the sources of all compiled modules (_cache.py), so an edit of contact.py renews it
 from .contact import N_PACKED, N_V, _PLASTIC, _contact_work, _integrate_contacts, to_fixed_tuple
-from .homogenize import _condensed_step, _tangent
+from .homogenize import HARD_CUT, MIN_NORM_HALVINGS, NEWTON_HALVINGS, _condensed_step, _min_norm_step, _tangent
 
 OK, BORDERED_TANGENT, FALLBACK = 0, 1, -1
 
@@ -247,49 +252,56 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
         if it >= max_iter or (it >= 10 and merit > 0.5 * hist[it - 5]):
             return FALLBACK
         it += 1
-        ok, dx = _condensed_step(a_K, Lc, G, R, M, Nm, mixed, W)
-        if not ok:
-            return FALLBACK
-        step = 1.0
+        # the Newton direction, then, where its best step had to be cut below HARD_CUT, the
+        # minimum-norm one (homogenize._GeneralIncrement.search): the best trial of both
         tm = np.inf
-        for _ls in range(6):
-            for a in range(N):
-                for i in range(3):
-                    ddt[a, i] = dd[a, i] + step * dx[3 * a + i]
-            for i in range(6):
-                dst[i] = dsig[i] + step * dx[n3 + i]
-                det[i] = de[i] + step * dx[n3 + 6 + i] if mixed else de[i]
-            Vt[:, :] = V
-            bad = _integrate_contacts(ppt, fn, fr, al, fn0, ddt, ab, ad, t_fn, t_fr, t_al, t_f0, t_K, status, Vt,
-                                      n_split, work)
-            if bad >= 0:
+        tstep = 0.0
+        for kind in range(2):
+            if kind == 0:
+                ok, dx = _condensed_step(a_K, Lc, G, R, M, Nm, mixed, W)
+                if not ok:
+                    return FALLBACK  # the general solver tries the bordered LU
+            else:
+                if not _min_norm_step(a_K, Lc, G, W, R, M, Nm, mixed, dx):
+                    return FALLBACK  # the general solver solves the full bordered system
+            step = 1.0
+            for _ls in range(NEWTON_HALVINGS if kind == 0 else MIN_NORM_HALVINGS):
+                for a in range(N):
+                    for i in range(3):
+                        ddt[a, i] = dd[a, i] + step * dx[3 * a + i]
+                for i in range(6):
+                    dst[i] = dsig[i] + step * dx[n3 + i]
+                    det[i] = de[i] + step * dx[n3 + 6 + i] if mixed else de[i]
+                Vt[:, :] = V
+                bad = _integrate_contacts(ppt, fn, fr, al, fn0, ddt, ab, ad, t_fn, t_fr, t_al, t_f0, t_K, status,
+                                          Vt, n_split, work)
+                if bad >= 0:
+                    step *= 0.5
+                    continue
+                sub = 0
+                for a in range(N):
+                    sub = max(sub, n_split[a])
+                total_sub += sub
+                ct = c_of(cm, det[0] + det[1] + det[2])[0] if mixed else cval
+                m_t = _merit(L, G, sigma, ddt, dst, det, t_fn, t_fr, ct, fscale, escale, mixed, M, Nm, b, rw, Rt)
+                if m_t < tm:
+                    tm = m_t
+                    tstep = step
+                    o_dd[:, :] = ddt
+                    o_dsig[:] = dst
+                    o_deps[:] = det
+                    o_fn[:], o_fr[:, :], o_al[:, :], o_f0[:] = t_fn, t_fr, t_al, t_f0
+                    o_K[:, :, :] = t_K
+                    a_status[:] = status
+                    Rb[:] = Rt
+                    Vbest[:, :] = Vt
+                if m_t < (1.0 - 1e-4 * step) * merit or m_t <= tol:
+                    break
                 step *= 0.5
-                continue
-            sub = 0
-            for a in range(N):
-                sub = max(sub, n_split[a])
-            total_sub += sub
-            ct = c_of(cm, det[0] + det[1] + det[2])[0] if mixed else cval
-            m_t = _merit(L, G, sigma, ddt, dst, det, t_fn, t_fr, ct, fscale, escale, mixed, M, Nm, b, rw, Rt)
-            if m_t < tm:
-                tm = m_t
-                o_dd[:, :] = ddt
-                o_dsig[:] = dst
-                o_deps[:] = det
-                o_fn[:], o_fr[:, :], o_al[:, :], o_f0[:] = t_fn, t_fr, t_al, t_f0
-                o_K[:, :, :] = t_K
-                a_status[:] = status
-                Rb[:] = Rt
-                Vbest[:, :] = Vt
-            if m_t < (1.0 - 1e-4 * step) * merit or m_t <= tol:
+            if tm < merit and tstep >= HARD_CUT:
                 break
-            step *= 0.5
-        # a Newton step cut hard (below 1/4) that still lowers the merit is taken: where a
-        # contact switches between elastic and plastic inside the step (near a peak), the next
-        # linearization is on the right side of the switch; the general solver takes over where
-        # nothing along the direction lowers the merit, or the Newton stalls
         if not tm < merit:
-            return FALLBACK  # the general solver tries the minimum-norm direction
+            return FALLBACK  # the general solver's located failure, or its stall acceptance
         dd[:, :] = o_dd
         dsig[:] = o_dsig
         de[:] = o_deps

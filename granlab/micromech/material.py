@@ -250,7 +250,8 @@ class Material:
         it applies, else the general one (and its located failures)."""
         out = self._solve_fast(state, cm, deps, dd0, ab, ad, control) if self.numerics.compiled else None
         if out is None:
-            out = solve_increment(self.coupling, self.contact, lambda ev: c_of(cm, ev), state.sigma,
+            # c_of's Python body: scalar arithmetic, the same as its compiled form, without numba
+            out = solve_increment(self.coupling, self.contact, lambda ev: c_of.py_func(cm, ev), state.sigma,
                                   state.fn, state.fr, state.al, state.fn0, deps, list(dd0), ab, ad,
                                   self.numerics.equilibrium_tol, self.numerics.max_iterations, control,
                                   pp=self.packed)
