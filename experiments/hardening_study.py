@@ -388,8 +388,10 @@ def measured_figures(path: Path) -> dict:
 
 
 # the default law's calibrations of configs/calibrate_karlsruhe.yaml (docs/calibration_karlsruhe.md)
-COMMITTED_KARLSRUHE = {"default, 2400 evaluations": "karlsruhe_fine_sand_calibrated.yaml",
+COMMITTED_KARLSRUHE = {"default, 2400 evaluations": "karlsruhe_fine_sand_calibrated_nine_free.yaml",
                        "default, k_rR and n_e free, 2400": "karlsruhe_fine_sand_calibrated_krR_ne.yaml",
+                       "default, k_rR and n_e free, wide boxes, 2400 (the headline)":
+                           "karlsruhe_fine_sand_calibrated.yaml",
                        "default, with TMU3, k_rR and n_e free, 2400": "karlsruhe_fine_sand_calibrated_mixed_krR_ne.yaml"}
 
 
