@@ -7,8 +7,9 @@ Where the fast path does not apply, it says so and the caller runs the general s
 
 * a contact tangent too ill-conditioned to condense, or a singular reduced system;
 * no step along the Newton direction or, where its best step is cut below ``HARD_CUT``, along
-  the minimum-norm one lowers the merit (the general solver then stops with its located
-  failure, or accepts a stall at the round-off floor).  The minimum-norm direction is computed
+  the minimum-norm one lowers the merit, at a residual above ``STALL_ACCEPT`` times the
+  tolerance (the general solver then stops with its located failure; below it both accept
+  the stall, the round-off floor of the badly scaled system).  The minimum-norm direction is computed
   here as the general solver does (``homogenize._min_norm_step``: the well-conditioned contacts
   condensed out, the equilibrated Schur complement solved for its minimum-norm least-squares
   solution, by Jacobi rotations instead of LAPACK's gelsy), except where fewer than half the
@@ -32,7 +33,8 @@ from . import _kernels
 # numba's on-disk cache of solve_fast holds its own copy of the contact kernel: the cache folder
 # is keyed by the sources of all compiled modules (_cache.py), so an edit of contact.py renews it
 from .contact import N_PACKED, N_V, _PLASTIC, _contact_work, _integrate_contacts, to_fixed_tuple
-from .homogenize import HARD_CUT, MIN_NORM_HALVINGS, NEWTON_HALVINGS, _condensed_step, _min_norm_step, _tangent
+from .homogenize import (HARD_CUT, MIN_NORM_HALVINGS, NEWTON_HALVINGS, STALL_ACCEPT, _condensed_step,
+                         _min_norm_step, _tangent)
 
 OK, BORDERED_TANGENT, FALLBACK = 0, 1, -1
 
@@ -182,6 +184,7 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
     t_K = np.empty((N, 3, 3))
     status = np.zeros(N, np.int64)
     a_status = np.zeros(N, np.int64)
+    b_status = np.zeros(N, np.int64)  # that of the best trial of a line search
     n_split = np.zeros(N, np.int64)
     V = np.zeros((N, N_V))
     Vt = np.zeros((N, N_V))
@@ -292,7 +295,7 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
                     o_deps[:] = det
                     o_fn[:], o_fr[:, :], o_al[:, :], o_f0[:] = t_fn, t_fr, t_al, t_f0
                     o_K[:, :, :] = t_K
-                    a_status[:] = status
+                    b_status[:] = status
                     Rb[:] = Rt
                     Vbest[:, :] = Vt
                 if m_t < (1.0 - 1e-4 * step) * merit or m_t <= tol:
@@ -301,12 +304,15 @@ def solve_fast(pp, L, G, n, Q, wp, sigma, fn, fr, al, fn0, cands, deps, ab, ad, 
             if tm < merit and tstep >= HARD_CUT:
                 break
         if not tm < merit:
-            return FALLBACK  # the general solver's located failure, or its stall acceptance
+            if merit <= STALL_ACCEPT * tol:
+                break  # no descent left at the round-off floor: accepted, as the general solver does
+            return FALLBACK  # the general solver's located failure
         dd[:, :] = o_dd
         dsig[:] = o_dsig
         de[:] = o_deps
         a_fn[:], a_fr[:, :], a_al[:, :], a_f0[:] = o_fn, o_fr, o_al, o_f0
         a_K[:, :, :] = o_K
+        a_status[:] = b_status
         R[:] = Rb
         V[:, :] = Vbest
         merit = tm
