@@ -154,6 +154,33 @@ K_COND_MAX = 1e10  # static condensation only where every contact tangent is thi
 S_RCOND_MIN = 1e-10  # and the condensed 6 x 6 compliance this well
 
 
+@_kernels.jit(cache=True, nogil=True, inline="always")
+def _inv3_cond1(k, inv):
+    """The inverse of the 3 x 3 matrix k into inv (cofactors) and k's 1-norm condition number
+    ||k||_1 ||k^-1||_1; inf (inv unset) where k is singular or not finite."""
+    c00 = k[1, 1] * k[2, 2] - k[1, 2] * k[2, 1]
+    c01 = k[1, 2] * k[2, 0] - k[1, 0] * k[2, 2]
+    c02 = k[1, 0] * k[2, 1] - k[1, 1] * k[2, 0]
+    det = k[0, 0] * c00 + k[0, 1] * c01 + k[0, 2] * c02
+    if not abs(det) > 0.0:
+        return np.inf
+    inv[0, 0], inv[1, 0], inv[2, 0] = c00 / det, c01 / det, c02 / det
+    inv[0, 1] = (k[0, 2] * k[2, 1] - k[0, 1] * k[2, 2]) / det
+    inv[1, 1] = (k[0, 0] * k[2, 2] - k[0, 2] * k[2, 0]) / det
+    inv[2, 1] = (k[0, 1] * k[2, 0] - k[0, 0] * k[2, 1]) / det
+    inv[0, 2] = (k[0, 1] * k[1, 2] - k[0, 2] * k[1, 1]) / det
+    inv[1, 2] = (k[0, 2] * k[1, 0] - k[0, 0] * k[1, 2]) / det
+    inv[2, 2] = (k[0, 0] * k[1, 1] - k[0, 1] * k[1, 0]) / det
+    nk = 0.0
+    ni = 0.0
+    for j in range(3):
+        sk = abs(k[0, j]) + abs(k[1, j]) + abs(k[2, j])
+        si = abs(inv[0, j]) + abs(inv[1, j]) + abs(inv[2, j])
+        nk = max(nk, sk)
+        ni = max(ni, si)
+    return nk * ni
+
+
 @_kernels.jit(cache=True, nogil=True)
 def _condense(K, L, G, Rc):
     """Static condensation of the contact unknowns: with K_a invertible,
@@ -167,29 +194,8 @@ def _condense(K, L, G, Rc):
     KL = np.empty((3, 6))
     kr = np.empty(3)
     for a in range(N):
-        k = K[a]
-        c00 = k[1, 1] * k[2, 2] - k[1, 2] * k[2, 1]
-        c01 = k[1, 2] * k[2, 0] - k[1, 0] * k[2, 2]
-        c02 = k[1, 0] * k[2, 1] - k[1, 1] * k[2, 0]
-        det = k[0, 0] * c00 + k[0, 1] * c01 + k[0, 2] * c02
-        if not abs(det) > 0.0:
-            return False, Kinv, S, g
         inv = Kinv[a]
-        inv[0, 0], inv[1, 0], inv[2, 0] = c00 / det, c01 / det, c02 / det
-        inv[0, 1] = (k[0, 2] * k[2, 1] - k[0, 1] * k[2, 2]) / det
-        inv[1, 1] = (k[0, 0] * k[2, 2] - k[0, 2] * k[2, 0]) / det
-        inv[2, 1] = (k[0, 1] * k[2, 0] - k[0, 0] * k[2, 1]) / det
-        inv[0, 2] = (k[0, 1] * k[1, 2] - k[0, 2] * k[1, 1]) / det
-        inv[1, 2] = (k[0, 2] * k[1, 0] - k[0, 0] * k[1, 2]) / det
-        inv[2, 2] = (k[0, 0] * k[1, 1] - k[0, 1] * k[1, 0]) / det
-        nk = 0.0
-        ni = 0.0
-        for j in range(3):
-            sk = abs(k[0, j]) + abs(k[1, j]) + abs(k[2, j])
-            si = abs(inv[0, j]) + abs(inv[1, j]) + abs(inv[2, j])
-            nk = max(nk, sk)
-            ni = max(ni, si)
-        if not nk * ni < K_COND_MAX:
+        if not _inv3_cond1(K[a], inv) < K_COND_MAX:
             return False, Kinv, S, g
         for i in range(3):
             for j in range(6):
@@ -492,34 +498,7 @@ def _min_norm_step(K, Lc, G, W, R, M, Nm, mixed, dx):
     regular = np.zeros(N, np.bool_)
     nreg = 0
     for a in range(N):
-        k = K[a]
-        c00 = k[1, 1] * k[2, 2] - k[1, 2] * k[2, 1]
-        c01 = k[1, 2] * k[2, 0] - k[1, 0] * k[2, 2]
-        c02 = k[1, 0] * k[2, 1] - k[1, 1] * k[2, 0]
-        det = k[0, 0] * c00 + k[0, 1] * c01 + k[0, 2] * c02
-        if not (det != 0.0 and np.isfinite(det)):
-            continue
-        Kinv[a, 0, 0] = c00 / det
-        Kinv[a, 1, 0] = c01 / det
-        Kinv[a, 2, 0] = c02 / det
-        Kinv[a, 0, 1] = (k[0, 2] * k[2, 1] - k[0, 1] * k[2, 2]) / det
-        Kinv[a, 1, 1] = (k[0, 0] * k[2, 2] - k[0, 2] * k[2, 0]) / det
-        Kinv[a, 2, 1] = (k[0, 1] * k[2, 0] - k[0, 0] * k[2, 1]) / det
-        Kinv[a, 0, 2] = (k[0, 1] * k[1, 2] - k[0, 2] * k[1, 1]) / det
-        Kinv[a, 1, 2] = (k[0, 2] * k[1, 0] - k[0, 0] * k[1, 2]) / det
-        Kinv[a, 2, 2] = (k[0, 0] * k[1, 1] - k[0, 1] * k[1, 0]) / det
-        nk = 0.0
-        ni = 0.0
-        for j in range(3):
-            sk = 0.0
-            si = 0.0
-            for i in range(3):
-                sk += abs(k[i, j])
-                si += abs(Kinv[a, i, j])
-            nk = max(nk, sk)
-            ni = max(ni, si)
-        cond = nk * ni
-        if np.isfinite(cond) and cond <= MIN_NORM_CONDENSE:
+        if _inv3_cond1(K[a], Kinv[a]) <= MIN_NORM_CONDENSE:
             regular[a] = True
             nreg += 1
     if nreg < N // 2:
