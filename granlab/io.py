@@ -42,6 +42,8 @@ def summarize(res: Result) -> dict:
     state (stresses [kPa], strains [-]); NaN becomes None."""
     out = dict(name=res.name, status=res.status, reason=res.reason, run_time_s=round(res.run_time_s, 4),
                increments=res.meta.get("increments", 0), cutbacks=res.meta.get("cutbacks", 0))
+    if res.notes:
+        out["notes"] = list(res.notes)
     if len(res.rows) > 1:
         q = res.column("q_kPa")
         i = int(np.argmax(np.abs(q)))
@@ -62,6 +64,7 @@ def write_csv(res: Result, path: Path) -> None:
     header = [f"# granlab {__version__} | test {res.name} | status: {res.status}"]
     if not res.completed:
         header.append(f"# INCOMPLETE: {res.reason}")
+    header.extend(f"# note: {n}" for n in res.notes)
     header.append(f"# {CONVENTION}")
     cols = list(res.columns)
 

@@ -70,8 +70,11 @@ def run_programme(cfg: C.Config, tests: list[C.TestConfig] | None = None, out: P
         if out is not None:
             write_csv(res, out / f"{t.name}.csv")
         prog.results.append(res)
-        if not res.completed and log is not None:
-            log(f"{t.name}: {res.reason}")
+        if log is not None:
+            if not res.completed:
+                log(f"{t.name}: {res.reason}")
+            for n in res.notes:
+                log(f"{t.name}: {n}")
         if t.experiment is not None:
             tc = curves.get(t.name) if isinstance(curves, dict) else curves
             prog.scores[t.name] = score(cfg, t, res, tc, (experiments or {}).get(t.name), log)

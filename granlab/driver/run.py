@@ -57,6 +57,12 @@ LANDING_ITERATIONS = 6
 LANDING_TOL = 1e-6  # landed within this fraction of max(|target|, 1)
 LANDING_MIN_FRACTION = 1e-6  # a landing increment is at least this fraction of the first try
 ROSE_TOL = 1e-9  # a rose snapshot is taken at |eps_a| >= its target - ROSE_TOL
+# collapses at constant strain (undrained steps driven by eps_a), followed by the mean effective stress
+COLLAPSE_STIFFNESS = 10.0  # the stress falls this many times faster per axial strain than at the step's start
+COLLAPSE_FIRST = 0.01  # the first increment of p: this fraction of p
+COLLAPSE_MAX = 0.05  # an increment of p: at most this fraction of p
+COLLAPSE_GROWTH = 1.5  # after a solved increment of p, the next grows by this factor
+SNAP_BACK_TOL = 0.01  # eps_a running back by more than this fraction of the leg's strain: a snap-back
 
 
 def _num(v: float, unit: str = "", fixed: str = ".2f") -> str:
@@ -106,6 +112,7 @@ class Result:
     meta: dict = field(default_factory=dict)
     snapshots: list = field(default_factory=list)  # diagnostics: per-direction contact data at rose strains
     columns: tuple = ()  # the column names (from the rows where there are any)
+    notes: list = field(default_factory=list)  # what a user should know of a run that reached its end
 
     def __post_init__(self):
         if self.rows:
@@ -230,6 +237,7 @@ class _TestRun:
         self.rows: list[dict] = []
         self.diag = test.diagnostics[0] if test.diagnostics else None
         self.rose, self.n_rose, self.snaps = list(test.rose_at_eps_a), 0, []
+        self.notes: list[str] = []
 
     def quantities(self, sol: _Solution | None = None) -> dict:
         """The quantities of the committed state, or of the end of a solved increment."""
@@ -314,6 +322,7 @@ class _StepRun:
         self.history: list[_Snapshot] = []  # the last committed increments of the step, to undo
         self.rollbacks, self.streak, self.furthest = 0, 0, 0
         self.h_hold, self.hold_left = np.inf, 0  # after a rollback: increments stay below h_hold
+        self.s0 = None  # max |d sigma| / |d eps_a| [kPa] of the step's first committed increment
 
     def fail(self, q: dict, reason: str) -> TestFailure:
         """The failure of this step at the state q."""
@@ -328,8 +337,10 @@ class _StepRun:
             try:
                 end = self._increment()
             except _Rollback as rb:
-                self._roll_back(rb)
-                continue
+                if self._can_roll_back():
+                    self._roll_back(rb)
+                    continue
+                end = self._collapse(rb.failure)
             if end is not None:
                 return end
 
@@ -417,10 +428,11 @@ class _StepRun:
             dsig, deps = dsig - r * dsig_p, deps - r * deps_p
         return local_error(dsig, deps, self.t.D, p_kPa)
 
-    def _land(self, event, q_old: dict, sol: _Solution, q_new: dict, h_try: float):
-        """Land the increment on the event's target by secant iterations on its size:
-        (solution, size, quantities) of the best increment found."""
+    def _land(self, event, q_old: dict, sol: _Solution, q_new: dict, h_try: float, drive=None):
+        """Land the increment on the event's target by secant iterations on its size (of the
+        step's own drive, or of ``drive``): (solution, size, quantities) of the best increment found."""
         t = self.t
+        drive = drive or self.kind
         _, key, tv = event
         h_a, v_a = 0.0, q_old[key]
         h_b, v_b = h_try, q_new[key]
@@ -431,7 +443,7 @@ class _StepRun:
             h_c = h_a + (tv - v_a) * (h_b - h_a) / (v_b - v_a)
             h_c = min(max(float(h_c), LANDING_MIN_FRACTION * h_max), h_max)
             try:
-                r = self.kind.restriction(t.ctx, h_c)
+                r = drive.restriction(t.ctx, h_c)
                 sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, r, t.D, tol=t.num.control_tol))
             except ControlFailure:
                 break  # keep the best increment found so far
@@ -446,6 +458,8 @@ class _StepRun:
 
     def _commit(self, sol: _Solution, h: float, q_new: dict) -> None:
         t, ctx = self.t, self.t.ctx
+        if self.s0 is None and sol.deps[0] != 0.0:
+            self.s0 = float(np.abs(sol.sigma - ctx.sigma).max()) / abs(float(sol.deps[0]))
         self.history.append(_Snapshot(t.state, t.D, ctx.saved(), len(t.rows), len(t.snaps), t.n_rose, h,
                                       self.n_inc))
         if len(self.history) > ROLLBACK_DEPTH:
@@ -493,11 +507,104 @@ class _StepRun:
         self.targets.watch_progress(q_now, ctx.reversals, self.n_inc, float(ctx.eps[0]))
         return None
 
+    def _can_roll_back(self) -> bool:
+        """Whether a rollback is left: committed increments to undo, and rollbacks in the budget."""
+        return bool(self.history) and self.rollbacks < MAX_ROLLBACKS and self.streak < MAX_ROLLBACK_STREAK
+
+    def _collapsing(self) -> bool:
+        """Whether the last committed increment is a collapse at constant strain: p falls, and the
+        stress changes more than COLLAPSE_STIFFNESS times faster per axial strain than in the step's
+        first increment (the stress-strain curve is turning vertical)."""
+        if not self.history or self.s0 is None:
+            return False
+        ctx, before = self.t.ctx, self.history[-1].ctx
+        dsig = ctx.sigma - before["sigma"]
+        de = abs(float(ctx.eps[0] - before["eps"][0]))
+        return float(np.sum(dsig[:3])) < 0.0 and float(np.abs(dsig).max()) > COLLAPSE_STIFFNESS * self.s0 * de
+
+    def _collapse(self, failure: TestFailure) -> str | None:
+        """Follow a collapse at constant strain by the mean effective stress.
+
+        An undrained step driven by eps_a whose increments can no longer be solved, however small,
+        after a last committed increment that is a collapse (``_collapsing``), goes on with
+        increments of p downward (``steps.MeanStressDrive``): from COLLAPSE_FIRST of p, growing by
+        COLLAPSE_GROWTH up to COLLAPSE_MAX of p, halved where they fail.  It ends where the step
+        ends (liquefaction, a target, the cycles), and gives the step back to its axial strain
+        where an increment moves eps_a forward again with no more than the stiffness of the step's
+        first increment.  Where the path runs back in eps_a instead (by more than SNAP_BACK_TOL of
+        the strain of the current leg of loading, from the furthest eps_a reached), the increment
+        is not committed and the step stops with ``failure``'s reason and what was seen: a
+        snap-back, which a strain-controlled test cannot follow, or another branch (an increment of
+        p does not tell them apart).  ``failure`` is also raised where the first increment of p
+        fails; a later one that fails stops the step at its own state."""
+        drive = self.kind.mean_stress_drive()
+        if drive is None or not self._collapsing():
+            raise failure
+        t, num = self.t, self.t.num
+        q_start = t.quantities()
+        t.stats["collapses"] = t.stats.get("collapses", 0) + 1
+        t.notes.append(f"step {self.si + 1}: the effective stress collapses at constant strain from eps_a = "
+                       f"{_num(q_start['eps_a'], fixed='.5f')}, p = {_num(q_start['p_kPa'], ' kPa')}, where no "
+                       f"increment of axial strain can be solved; followed by the mean effective stress")
+        h = COLLAPSE_FIRST * q_start["p_kPa"]
+        taken = 0
+        sign = self.kind.axial_sign(t.ctx)
+        furthest = sign * float(t.ctx.eps[0])
+        back_tol = SNAP_BACK_TOL * abs(float(t.ctx.eps[0]) - self.kind.leg_start(t.ctx))
+        while True:
+            self._check_budget()
+            q_old = self.q_prev if self.q_prev is not None else t.quantities()
+            cut = 0
+            while True:
+                try:
+                    sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, drive.restriction(t.ctx, h), t.D,
+                                                 tol=num.control_tol))
+                    break
+                except ControlFailure as exc:
+                    cut += 1
+                    t.stats["cutbacks"] += 1
+                    if exc.final or cut > num.max_cutbacks:
+                        if taken == 0:
+                            raise failure from None
+                        raise self.fail(q_old, f"{exc.reason} after {cut - 1} cut-backs (an increment of p of "
+                                        f"{h:.3g} kPa), following a collapse at constant strain from "
+                                        f"p = {_num(q_start['p_kPa'], ' kPa')} by the mean effective stress") from None
+                    h *= 0.5
+            q_new = t.quantities(sol)
+            events = self.targets.crossed(q_old, q_new)
+            rev = self.kind.reversal(q_new, t.ctx)
+            if rev is not None:
+                events.append(rev)
+            event = events[0] if events else None
+            if event is not None:
+                sol, h, q_new = self._land(event, q_old, sol, q_new, h, drive)
+            if furthest - sign * q_new["eps_a"] > back_tol:
+                raise self.fail(q_old, f"{failure.reason}; the effective stress collapses at constant strain there "
+                                f"(from eps_a = {_num(q_start['eps_a'], fixed='.5f')}, p = "
+                                f"{_num(q_start['p_kPa'], ' kPa')}), and followed by the mean effective stress "
+                                f"its path runs back in axial strain (to eps_a = {_num(q_new['eps_a'], fixed='.6f')} "
+                                f"at p = {_num(q_new['p_kPa'], ' kPa')}): a snap-back, which a strain-controlled "
+                                f"test cannot follow, or another branch") from None
+            furthest = max(furthest, sign * q_new["eps_a"])
+            de = sign * float(sol.deps[0])
+            forward = de > 0.0 and float(np.abs(sol.sigma - t.ctx.sigma).max()) <= self.s0 * de
+            self._commit(sol, h, q_new)
+            taken += 1
+            t.stats["collapse_increments"] = t.stats.get("collapse_increments", 0) + 1
+            if q_new["p_kPa"] < num.liquefaction_p_kPa:
+                return self._liquefied(q_new)
+            end = self._after(event, q_new)
+            if end is not None:
+                return end
+            if event is not None or forward:
+                self.h = self.h_nom * ADAPTIVE_FIRST_FRACTION if self.adaptive else self.h_nom
+                self.prev = None
+                return None
+            h = min(h * COLLAPSE_GROWTH, COLLAPSE_MAX * q_new["p_kPa"])
+
     def _roll_back(self, rb: _Rollback) -> None:
         """Undo the last committed increment(s) and take them again in smaller ones; a failure met
         again before the furthest increment was passed undoes twice as many."""
-        if not self.history or self.rollbacks >= MAX_ROLLBACKS or self.streak >= MAX_ROLLBACK_STREAK:
-            raise rb.failure from None
         if self.n_inc > self.furthest:
             self.furthest, self.streak = self.n_inc, 0
         for _ in range(min(2 ** self.streak, len(self.history))):
@@ -532,7 +639,8 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
                       f"{exc}", time.perf_counter() - t0, meta=stats, columns=("step", "eps_a", "p_kPa", "q_kPa", "e"))
     run = _TestRun(cfg, test, mat, state, stats)
     status, reason = run.run()
-    return Result(test.name, run.rows, status, reason, time.perf_counter() - t0, meta=stats, snapshots=run.snaps)
+    return Result(test.name, run.rows, status, reason, time.perf_counter() - t0, meta=stats, snapshots=run.snaps,
+                  notes=run.notes)
 
 
 def preflight(cfg: C.Config) -> list[tuple[int, str]]:

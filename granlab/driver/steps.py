@@ -151,6 +151,42 @@ class StepKind:
         """('reverse', key, target) where the increment passed a reversal point, else None."""
         return None
 
+    def mean_stress_drive(self) -> "MeanStressDrive | None":
+        """The drive that follows a collapse at constant strain (``run._StepRun._collapse``):
+        only an undrained step driven by its axial strain has one."""
+        return None
+
+    def axial_sign(self, ctx: Context) -> float:
+        """+1 where the step drives eps_a up, -1 where down."""
+        return 1.0
+
+    def leg_start(self, ctx: Context) -> float:
+        """eps_a where the current leg of loading began (the step's start)."""
+        return float(ctx.step_eps0[0])
+
+
+class MeanStressDrive:
+    """An undrained step driven by the decrease of its mean effective stress instead of its axial
+    strain, the other rows unchanged (volume constant, sigma_2 = sigma_3, no shear stress):
+    ``restriction(ctx, h)`` asks for d p = -h [kPa].  Where the effective stress falls at constant
+    strain (a static liquefaction whose stress-strain curve is vertical), an increment of axial
+    strain, however small, asks the material for a finite stress change, while an increment of p
+    is an ordinary one."""
+
+    def __init__(self, kind: StepKind):
+        self.kind = kind
+        self.M, self.N = kind.M.copy(), kind.N.copy()
+        self.M[0, :], self.N[0, :] = 0.0, 0.0
+        self.M[0, :3] = 1.0 / 3.0
+        self.stress_rows = np.any(self.M != 0, axis=1)
+
+    def restriction(self, ctx: Context, h: float) -> Restriction:
+        """The restriction of a decrease of p by h [kPa] from the committed state ctx."""
+        b = np.zeros(6)
+        self.kind._rhs(ctx, h, b, _Drift(ctx))
+        b[0] = -h
+        return Restriction(self.M, self.N, b, self.stress_rows)
+
 
 def _axial_lateral(kind: StepKind, M: np.ndarray, N: np.ndarray, lateral: str) -> None:
     """Axial strain driven; laterally undrained (eps_v = 0 and sigma_2 = sigma_3), at constant p
@@ -252,8 +288,16 @@ class Triaxial(StepKind):
         _axial_lateral(self, M, N, self.step.lateral or "sigma_r")
 
     def _rhs(self, ctx, h, b, drift):
-        b[0] = h if self.step.direction == "compression" else -h
+        b[0] = self.axial_sign(ctx) * h
         _axial_lateral_rhs(self, ctx, b, drift, self.step.lateral or "sigma_r")
+
+    def axial_sign(self, ctx):
+        """+1 in compression, -1 in extension."""
+        return 1.0 if self.step.direction == "compression" else -1.0
+
+    def mean_stress_drive(self):
+        """Undrained: the drive of p (``MeanStressDrive``)."""
+        return MeanStressDrive(self) if self.undrained else None
 
 
 class TrueTriaxial(StepKind):
@@ -306,6 +350,18 @@ class CyclicTriaxial(StepKind):
     def _rhs(self, ctx, h, b, drift):
         b[0] = ctx.cyc_sign * h
         _axial_lateral_rhs(self, ctx, b, drift, "sigma_r")
+
+    def axial_sign(self, ctx):
+        """The current loading direction."""
+        return ctx.cyc_sign
+
+    def leg_start(self, ctx):
+        """eps_a at the last reversal (the step's start before the first)."""
+        return float(ctx.cycle_eps_hist[-1]) if ctx.cycle_eps_hist else float(ctx.step_eps0[0])
+
+    def mean_stress_drive(self):
+        """Undrained: the drive of p (``MeanStressDrive``)."""
+        return MeanStressDrive(self) if self.undrained else None
 
     def start(self, ctx):
         """Loading first, no reversal yet."""
