@@ -297,6 +297,7 @@ class _TestRun:
 
 
 _DONE = "done"  # the step has ended
+_NOT_FOLLOWED = "not followed"  # _StepRun._collapse: no collapse to follow (the failure stands)
 
 
 class _StepRun:
@@ -337,10 +338,12 @@ class _StepRun:
             try:
                 end = self._increment()
             except _Rollback as rb:
-                if self._can_roll_back():
+                end = self._collapse(rb.failure)
+                if end is _NOT_FOLLOWED:
+                    if not self._can_roll_back():
+                        raise rb.failure from None
                     self._roll_back(rb)
                     continue
-                end = self._collapse(rb.failure)
             if end is not None:
                 return end
 
@@ -525,7 +528,7 @@ class _StepRun:
     def _collapse(self, failure: TestFailure) -> str | None:
         """Follow a collapse at constant strain by the mean effective stress.
 
-        An undrained step driven by eps_a whose increments can no longer be solved, however small,
+        An undrained step driven by eps_a whose increment can no longer be solved, however small,
         after a last committed increment that is a collapse (``_collapsing``), goes on with
         increments of p downward (``steps.MeanStressDrive``): from COLLAPSE_FIRST of p, growing by
         COLLAPSE_GROWTH up to COLLAPSE_MAX of p, halved where they fail.  It ends where the step
@@ -535,11 +538,13 @@ class _StepRun:
         the strain of the current leg of loading, from the furthest eps_a reached), the increment
         is not committed and the step stops with ``failure``'s reason and what was seen: a
         snap-back, which a strain-controlled test cannot follow, or another branch (an increment of
-        p does not tell them apart).  ``failure`` is also raised where the first increment of p
-        fails; a later one that fails stops the step at its own state."""
+        p does not tell them apart).  Returns _NOT_FOLLOWED where there is no collapse or where its
+        first increment of p fails (the rollbacks then go on as before); a later one that fails
+        stops the step at its own state.  It is tried before the rollbacks: undoing increments of a
+        vertical stress path and redoing them smaller meets the same wall."""
         drive = self.kind.mean_stress_drive()
         if drive is None or not self._collapsing():
-            raise failure
+            return _NOT_FOLLOWED
         t, num = self.t, self.t.num
         q_start = t.quantities()
         t.stats["collapses"] = t.stats.get("collapses", 0) + 1
@@ -565,7 +570,7 @@ class _StepRun:
                     t.stats["cutbacks"] += 1
                     if exc.final or cut > num.max_cutbacks:
                         if taken == 0:
-                            raise failure from None
+                            return _NOT_FOLLOWED
                         raise self.fail(q_old, f"{exc.reason} after {cut - 1} cut-backs (an increment of p of "
                                         f"{h:.3g} kPa), following a collapse at constant strain from "
                                         f"p = {_num(q_start['p_kPa'], ' kPa')} by the mean effective stress") from None

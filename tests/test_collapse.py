@@ -1,0 +1,157 @@
+"""An undrained collapse at constant strain (static liquefaction with a vertical stress-strain
+curve), followed by the mean effective stress where no increment of axial strain can be solved
+(``steps.MeanStressDrive``, ``run._StepRun._collapse``).
+
+The reproducer is a parameter set of the robustness sweep (Hostun set 4 of
+``benchmarks/robustness_sweep.py``, whose critical void ratio at 200 kPa is 0.151): its tests
+start at e0 = 0.35, 2.3 times e_c, and liquefy within an axial strain of 2e-4."""
+
+import numpy as np
+import pytest
+
+from granlab import config as C
+from granlab.driver import run_test
+from granlab.driver import run as R
+from granlab.driver.steps import Context, MeanStressDrive, kind_of
+
+NUM = C.NumericsConfig()
+UNTIL = {"eps_a": 0.15}
+
+# Hostun set 4 of the sweep (seed 2026, 64 sets), with the default hardening scale and memory
+LOOSE = {"kn0_N_per_mm": 475.3735752570693, "ne": 0.0320762797811189, "krR": 0.2782178514149716,
+         "phi_c_deg": 45.0, "e_ref": 0.5, "lambda": 1.063825530805061, "xi": 0.17038545128597757,
+         "n_b": 1.3333791997184308, "n_d": 5.9348727749971335, "A_d": 0.5225579355242118,
+         "h": 341.52400139855325, "d50_mm": 1.3, "m": 0.01, "V": 1000, "X": 0, "p_ref_kPa": 100,
+         "hardening_scale": "m_kr_over_fn", "hardening_memory": "reversal"}
+
+
+def _restriction(step, h=2.0):
+    ctx = Context(sigma=np.array([150.0, 120.0, 120.0, 0, 0, 0]), eps=np.zeros(6), e=0.7)
+    kind = kind_of(step, NUM)
+    kind.start(ctx)
+    return kind, kind.mean_stress_drive(), ctx
+
+
+def test_only_undrained_axial_strain_driven_steps_have_the_drive():
+    assert kind_of(C.TriaxialStep(kind="triaxial", until=UNTIL), NUM).mean_stress_drive() is None
+    assert kind_of(C.TriaxialStep(kind="triaxial", lateral="p", until=UNTIL), NUM).mean_stress_drive() is None
+    und = kind_of(C.TriaxialStep(kind="triaxial", drainage="undrained", until=UNTIL), NUM)
+    assert isinstance(und.mean_stress_drive(), MeanStressDrive)
+    cyc = kind_of(C.CyclicTriaxialStep(kind="cyclic_triaxial", drainage="undrained", control="stress",
+                                       amplitude_q_kPa=30.0, until={"cycles": 2}), NUM)
+    assert isinstance(cyc.mean_stress_drive(), MeanStressDrive)
+
+
+@pytest.mark.parametrize("direction", ["compression", "extension"])
+def test_the_drive_asks_for_a_fall_of_p_at_constant_volume(direction):
+    """Solved with an elastoplastic tangent whose contractive flow lets p change at constant
+    volume, the drive's increment has d p = -h, d eps_v = 0 and sigma_2 = sigma_3; with an
+    isotropic elastic tangent, p cannot change at constant volume and the system is singular."""
+    step = C.TriaxialStep(kind="triaxial", drainage="undrained", direction=direction,
+                          until={"eps_a": 0.15 if direction == "compression" else -0.15})
+    kind, drive, ctx = _restriction(step)
+    h = 2.0
+    r = drive.restriction(ctx, h)
+    E, nu = 50e3, 0.25
+    lam, mu = E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+    De = np.zeros((6, 6))
+    De[:3, :3] = lam
+    De[range(6), range(6)] += np.array([2 * mu] * 3 + [mu] * 3)
+    assert np.linalg.matrix_rank(r.M @ De / E + r.N) == 5
+    n = np.array([-0.5, 0.5, 0.5, 0, 0, 0]) + np.array([1.0, -0.5, -0.5, 0, 0, 0])  # yield normal (dF/dsigma)
+    m = np.array([1.0, -0.5, -0.5, 0, 0, 0]) + 0.4 * np.array([1.0, 1.0, 1.0, 0, 0, 0])  # contractive flow
+    Dep = De - np.outer(De @ m, n @ De) / (5e3 + n @ De @ m)
+    deps = np.linalg.solve(r.M @ Dep + r.N, r.b)
+    dsig = Dep @ deps
+    assert dsig[:3].mean() == pytest.approx(-h)
+    assert deps[:3].sum() == pytest.approx(0.0, abs=1e-15)
+    assert dsig[1] == pytest.approx(dsig[2])
+    assert np.allclose(dsig[3:], 0.0, atol=1e-12)
+    # the other rows are the step's own
+    rs = kind.restriction(ctx, 1e-4)
+    assert np.array_equal(r.M[1:], rs.M[1:]) and np.array_equal(r.N[1:], rs.N[1:])
+    assert np.array_equal(r.b[1:], rs.b[1:])
+
+
+def _run(path, numerics=None):
+    initial = {"p_kPa": 100.0 if path == "cycles" else 200.0, "e0": 0.35}
+    steps = {"compression": [{"kind": "triaxial", "drainage": "undrained",
+                              "until": {"eps_a": 0.15, "liquefaction": True}}],
+             "extension": [{"kind": "triaxial", "drainage": "undrained", "direction": "extension",
+                            "until": {"eps_a": -0.15, "liquefaction": True}}],
+             "cycles": [{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
+                         "amplitude_q_kPa": 30.0, "until": {"cycles": 5, "eps_a_da": 0.05, "liquefaction": True}}]}[path]
+    cfg = C.config_from_dict({"sand": {"name": "loose", "source": "robustness sweep, Hostun set 4", "parameters": LOOSE},
+                              "numerics": numerics or {},
+                              "tests": [{"name": path, "initial": initial, "steps": steps}]})
+    return run_test(cfg, cfg.tests[0])
+
+
+def _collapse_rows(res):
+    """The rows from the one where the collapse was taken over (its eps_a and p in the note)."""
+    note = res.notes[0]
+    p0 = float(note.split("p = ")[1].split(" kPa")[0])
+    p = res.column("p_kPa")
+    i = int(np.argmin(np.abs(p - p0)))
+    return i
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", ["compression", "cycles"])
+def test_a_collapse_at_constant_strain_is_followed_to_liquefaction(path):
+    """Before, both stopped with "no descent" at p = 2.1 and 2.4 kPa, 1.1 and 2.4 % of p0, in
+    increments of 1e-10 of axial strain each of which still lowered p."""
+    res = _run(path)
+    assert res.status == R.LIQUEFIED, res.reason
+    assert len(res.notes) == 1 and "collapses at constant strain" in res.notes[0]
+    assert res.meta["collapse_increments"] > 0
+    d = res.data.to_numpy(float)
+    assert np.isfinite(d).all()
+    i = _collapse_rows(res)
+    eps_a, p = res.column("eps_a"), res.column("p_kPa")
+    # the rows it added: p falls in each, to liquefaction, at constant volume and sigma_2 = sigma_3,
+    # and the axial strain stays where the collapse began (within SNAP_BACK_TOL of the leg's strain)
+    assert np.all(np.diff(p[i:]) < 0.0)
+    assert p[-1] < NUM.liquefaction_p_kPa <= p[-2]
+    assert np.abs(res.column("eps_v")).max() < 1e-12
+    assert np.allclose(res.column("sigma_2_kPa"), res.column("sigma_3_kPa"), rtol=0, atol=1e-9)
+    assert np.abs(eps_a[i:] - eps_a[i]).max() <= R.SNAP_BACK_TOL * abs(eps_a[i])
+    assert res.column("residual").max() <= 1e-6
+
+
+@pytest.mark.slow
+def test_the_rows_it_adds_are_the_path_the_axial_strain_drive_creeps_along(monkeypatch):
+    """An independent reference for the rows the mean-stress drive adds: without it, and with
+    16 cut-backs instead of 12, the axial-strain drive creeps a little further down the same
+    vertical stress path (increments of 2e-11) before it stops.  Where both went, q at the same
+    p agrees, and so does eps_a."""
+    res = _run("compression")
+    monkeypatch.setattr(R._StepRun, "_collapse", lambda self, failure: R._NOT_FOLLOWED)
+    ref = _run("compression", {"max_cutbacks": 16})
+    assert ref.status == R.FAILED and "no descent" in ref.reason
+    i = _collapse_rows(res)
+    p, q, e = res.column("p_kPa")[i:], res.column("q_kPa")[i:], res.column("eps_a")[i:]
+    pr, qr, er = ref.column("p_kPa"), ref.column("q_kPa"), ref.column("eps_a")
+    sel = (pr >= p.min()) & (pr < p[0])
+    assert sel.sum() >= 5, "the reference does not reach below the collapse's start"
+    assert np.abs(np.interp(pr[sel], p[::-1], q[::-1]) - qr[sel]).max() <= 1e-3 * np.abs(qr[sel]).max()
+    assert np.abs(np.interp(pr[sel], p[::-1], e[::-1]) - er[sel]).max() <= R.SNAP_BACK_TOL * abs(e[0])
+
+
+@pytest.mark.slow
+def test_a_path_that_runs_back_in_strain_stops_with_its_reason():
+    """The undrained extension collapses at p = 166 kPa; followed by the mean effective stress
+    its path runs back in axial strain: it stops, with no increment that ran back committed."""
+    res = _run("extension")
+    assert res.status == R.FAILED
+    assert "runs back in axial strain" in res.reason and "no descent" in res.reason
+    assert np.isfinite(res.data.to_numpy(float)).all()
+    eps_a = res.column("eps_a")
+    i = _collapse_rows(res)
+    assert sign_back(eps_a[i:], eps_a[i]) <= R.SNAP_BACK_TOL * abs(eps_a[i])
+
+
+def sign_back(eps, eps_c):
+    """How far eps ran back (toward 0) from the furthest extension strain reached, eps_c < 0."""
+    furthest = min(eps.min(), eps_c)
+    return float(np.max(eps - furthest))
