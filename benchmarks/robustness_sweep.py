@@ -242,12 +242,13 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
     return rows
 
 
-MODEL_LIMITS = ("limit point of its force-slip law", "coordination number")
+MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a snap-back of the equilibrium path")
 
 
 def model_limit(reason: str) -> bool:
     """A stop the model itself causes (a contact past the limit point of its force-slip law,
-    the coordination number at zero), not the solver.  A fold of the contacts' equilibrium
+    the coordination number at zero, an undrained collapse whose equilibrium path runs back in
+    axial strain, shown continuous: ``run._StepRun._runs_back``), not the solver.  A fold of the contacts' equilibrium
     counts as the solver's: with the ratios alpha^b, alpha^d lagged it is partly the
     formulation's (docs/robustness.md)."""
     return any(k in reason for k in MODEL_LIMITS)

@@ -139,19 +139,23 @@ def test_the_rows_it_adds_are_the_path_the_axial_strain_drive_creeps_along(monke
 
 
 @pytest.mark.slow
-def test_a_path_that_runs_back_in_strain_stops_with_its_reason():
+def test_a_path_that_runs_back_in_strain_stops_as_a_snap_back(monkeypatch):
     """The undrained extension collapses at p = 166 kPa; followed by the mean effective stress
-    its path runs back in axial strain: it stops, with no increment that ran back committed."""
+    its path runs back in axial strain: it stops as a snap-back, a model limit, with no increment
+    that ran back committed.  Followed on regardless (the tolerance lifted), the path does not
+    turn forward again: it runs back across eps_a = 0 into compression while p falls to
+    liquefaction, so a strain-controlled extension test has no quasi-static continuation there."""
     res = _run("extension")
     assert res.status == R.FAILED
-    assert "runs back in axial strain" in res.reason and "no descent" in res.reason
+    assert "a snap-back of the equilibrium path" in res.reason and "model limit" in res.reason
     assert np.isfinite(res.data.to_numpy(float)).all()
     eps_a = res.column("eps_a")
     i = _collapse_rows(res)
-    assert sign_back(eps_a[i:], eps_a[i]) <= R.SNAP_BACK_TOL * abs(eps_a[i])
-
-
-def sign_back(eps, eps_c):
-    """How far eps ran back (toward 0) from the furthest extension strain reached, eps_c < 0."""
-    furthest = min(eps.min(), eps_c)
-    return float(np.max(eps - furthest))
+    assert float(np.max(eps_a[i:] - eps_a[i:].min())) <= R.SNAP_BACK_TOL * abs(eps_a[i])
+    tol = R.SNAP_BACK_TOL * abs(eps_a[i])
+    monkeypatch.setattr(R, "SNAP_BACK_TOL", np.inf)
+    on = _run("extension")
+    assert on.status == R.LIQUEFIED
+    e_on = on.column("eps_a")
+    assert e_on[-1] > 0.0 > eps_a[i]
+    assert e_on[-1] - eps_a[i] > 100 * tol

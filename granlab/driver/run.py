@@ -63,6 +63,7 @@ COLLAPSE_FIRST = 0.01  # the first increment of p: this fraction of p
 COLLAPSE_MAX = 0.05  # an increment of p: at most this fraction of p
 COLLAPSE_GROWTH = 1.5  # after a solved increment of p, the next grows by this factor
 SNAP_BACK_TOL = 0.01  # eps_a running back by more than this fraction of the leg's strain: a snap-back
+SNAP_BACK_SCALING = 0.5  # ... where a quarter of the increment runs back by at most this fraction as much
 
 
 def _num(v: float, unit: str = "", fixed: str = ".2f") -> str:
@@ -536,9 +537,9 @@ class _StepRun:
         where an increment moves eps_a forward again with no more than the stiffness of the step's
         first increment.  Where the path runs back in eps_a instead (by more than SNAP_BACK_TOL of
         the strain of the current leg of loading, from the furthest eps_a reached), the increment
-        is not committed and the step stops with ``failure``'s reason and what was seen: a
-        snap-back, which a strain-controlled test cannot follow, or another branch (an increment of
-        p does not tell them apart).  Returns _NOT_FOLLOWED where there is no collapse or where its
+        is not committed and the step stops (``_runs_back``): a snap-back of the equilibrium path,
+        a model limit, where that increment is a piece of a continuous path, else with
+        ``failure``'s reason and what was seen.  Returns _NOT_FOLLOWED where there is no collapse or where its
         first increment of p fails (the rollbacks then go on as before); a later one that fails
         stops the step at its own state.  It is tried before the rollbacks: undoing increments of a
         vertical stress path and redoing them smaller meets the same wall."""
@@ -584,12 +585,7 @@ class _StepRun:
             if event is not None:
                 sol, h, q_new = self._land(event, q_old, sol, q_new, h, drive)
             if furthest - sign * q_new["eps_a"] > back_tol:
-                raise self.fail(q_old, f"{failure.reason}; the effective stress collapses at constant strain there "
-                                f"(from eps_a = {_num(q_start['eps_a'], fixed='.5f')}, p = "
-                                f"{_num(q_start['p_kPa'], ' kPa')}), and followed by the mean effective stress "
-                                f"its path runs back in axial strain (to eps_a = {_num(q_new['eps_a'], fixed='.6f')} "
-                                f"at p = {_num(q_new['p_kPa'], ' kPa')}): a snap-back, which a strain-controlled "
-                                f"test cannot follow, or another branch") from None
+                raise self._runs_back(failure, drive, q_start, q_old, q_new, sol, h, sign)
             furthest = max(furthest, sign * q_new["eps_a"])
             de = sign * float(sol.deps[0])
             forward = de > 0.0 and float(np.abs(sol.sigma - t.ctx.sigma).max()) <= self.s0 * de
@@ -606,6 +602,36 @@ class _StepRun:
                 self.prev = None
                 return None
             h = min(h * COLLAPSE_GROWTH, COLLAPSE_MAX * q_new["p_kPa"])
+
+    def _runs_back(self, failure: TestFailure, drive, q_start: dict, q_old: dict, q_new: dict, sol: _Solution,
+                   h: float, sign: float) -> TestFailure:
+        """The stop of a collapse whose path, followed by p, ran back in eps_a: a snap-back of the
+        equilibrium path where the increment that ran back is a piece of a continuous path (the
+        same increment of p at a quarter of its size runs back by at most half as much,
+        SNAP_BACK_SCALING: a branch jump does not shrink with the increment) and still a collapse
+        (its stress changes more than COLLAPSE_STIFFNESS times faster per axial strain than in the
+        step's first increment: not an unloading at an ordinary stiffness), else the axial-strain
+        drive's own failure with what was seen."""
+        t = self.t
+        back = -sign * float(sol.deps[0])
+        try:
+            quarter = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, drive.restriction(t.ctx, 0.25 * h), t.D,
+                                             tol=t.num.control_tol))
+            back_q = -sign * float(quarter.deps[0])
+        except ControlFailure:
+            back_q = None
+        seen = (f"the effective stress collapses at constant strain from eps_a = {_num(q_start['eps_a'], fixed='.5f')}, "
+                f"p = {_num(q_start['p_kPa'], ' kPa')}, and followed by the mean effective stress its path runs back "
+                f"in axial strain (to eps_a = {_num(q_new['eps_a'], fixed='.6f')} at p = {_num(q_new['p_kPa'], ' kPa')})")
+        ratio = float(np.abs(sol.sigma - t.ctx.sigma).max()) / (self.s0 * back) if back > 0.0 else 0.0
+        if ratio > COLLAPSE_STIFFNESS and back_q is not None and abs(back_q) <= SNAP_BACK_SCALING * back:
+            return self.fail(q_old, f"a snap-back of the equilibrium path: {seen}, by {back:.3g} in an increment of p "
+                             f"of {h:.3g} kPa (its stress changing {ratio:.3g} times faster per axial strain than in "
+                             f"the step's first increment) and by {back_q:.3g} in a quarter of it; a "
+                             f"strain-controlled test cannot follow it quasi-statically (a model limit of this "
+                             f"parameter set)")
+        return self.fail(q_old, f"{failure.reason}; {seen}: a snap-back, which a strain-controlled test cannot "
+                         f"follow, or another branch")
 
     def _roll_back(self, rb: _Rollback) -> None:
         """Undo the last committed increment(s) and take them again in smaller ones; a failure met
