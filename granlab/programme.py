@@ -73,7 +73,7 @@ def run_programme(cfg: C.Config, tests: list[C.TestConfig] | None = None, out: P
         if log is not None:
             if not res.completed:
                 log(f"{t.name}: {res.reason}")
-            for n in res.notes:
+            for n in res.notes if res.completed else ():  # a stop's reason says it already
                 log(f"{t.name}: {n}")
         if t.experiment is not None:
             tc = curves.get(t.name) if isinstance(curves, dict) else curves

@@ -159,3 +159,22 @@ def test_a_path_that_runs_back_in_strain_stops_as_a_snap_back(monkeypatch):
     e_on = on.column("eps_a")
     assert e_on[-1] > 0.0 > eps_a[i]
     assert e_on[-1] - eps_a[i] > 100 * tol
+
+
+def test_a_note_reaches_the_csv_header_and_the_summary(tmp_path):
+    """A run's notes (where a collapse was followed) are comment lines of its CSV, which the
+    readers skip, and a list in its summary.json entry; a run without notes has neither."""
+    import pandas as pd
+
+    from granlab.io import summarize, write_csv
+
+    rows = [{"step": 0, "eps_a": 0.0, "eps_v": 0.0, "p_kPa": 200.0, "q_kPa": 0.0, "eta": 0.0, "e": 0.35},
+            {"step": 1, "eps_a": 1e-4, "eps_v": 0.0, "p_kPa": 0.9, "q_kPa": 1.0, "eta": 1.1, "e": 0.35}]
+    note = "step 1: the effective stress collapses at constant strain from eps_a = 0.00010, p = 2.00 kPa"
+    for notes in ([note], []):
+        res = R.Result("t", rows, R.LIQUEFIED, notes=notes)
+        write_csv(res, tmp_path / "t.csv")
+        text = (tmp_path / "t.csv").read_text()
+        assert (f"# note: {note}\n" in text) == bool(notes)
+        assert pd.read_csv(tmp_path / "t.csv", comment="#").shape == (2, 7)
+        assert summarize(res).get("notes") == (notes or None)
