@@ -6,6 +6,8 @@ The reproducer is a parameter set of the robustness sweep (Hostun set 4 of
 ``benchmarks/robustness_sweep.py``, whose critical void ratio at 200 kPa is 0.151): its tests
 start at e0 = 0.35, 2.3 times e_c, and liquefy within an axial strain of 2e-4."""
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -87,6 +89,12 @@ def _run(path, numerics=None):
     return run_test(cfg, cfg.tests[0])
 
 
+@functools.lru_cache(maxsize=None)
+def _run_default(path):
+    """_run at the default numerics, once per module (two tests read the compression)."""
+    return _run(path)
+
+
 def _collapse_rows(res):
     """The rows from the one where the collapse was taken over (its eps_a and p in the note)."""
     note = res.notes[0]
@@ -101,7 +109,7 @@ def _collapse_rows(res):
 def test_a_collapse_at_constant_strain_is_followed_to_liquefaction(path):
     """Before, both stopped with "no descent" at p = 2.1 and 2.4 kPa, 1.1 and 2.4 % of p0, in
     increments of 1e-10 of axial strain each of which still lowered p."""
-    res = _run(path)
+    res = _run_default(path)
     assert res.status == R.LIQUEFIED, res.reason
     assert len(res.notes) == 1 and "collapses at constant strain" in res.notes[0]
     assert res.meta["collapse_increments"] > 0
@@ -122,11 +130,12 @@ def test_a_collapse_at_constant_strain_is_followed_to_liquefaction(path):
 @pytest.mark.slow
 def test_the_rows_it_adds_are_the_path_the_axial_strain_drive_creeps_along(monkeypatch):
     """An independent reference for the rows the mean-stress drive adds: without it, and with
-    16 cut-backs instead of 12, the axial-strain drive creeps a little further down the same
-    vertical stress path (increments of 2e-11) before it stops.  Where both went, q at the same
-    p agrees, and so does eps_a."""
-    res = _run("compression")
+    16 cut-backs instead of 12 (and no rollbacks, which would only redo the same path), the
+    axial-strain drive creeps a little further down the same vertical stress path (increments
+    of 2e-11) before it stops.  Where both went, q at the same p agrees, and so does eps_a."""
+    res = _run_default("compression")
     monkeypatch.setattr(R._StepRun, "_collapse", lambda self, failure: R._NOT_FOLLOWED)
+    monkeypatch.setattr(R, "MAX_ROLLBACK_STREAK", 0)
     ref = _run("compression", {"max_cutbacks": 16})
     assert ref.status == R.FAILED and "no descent" in ref.reason
     i = _collapse_rows(res)
@@ -145,7 +154,7 @@ def test_a_path_that_runs_back_in_strain_stops_as_a_snap_back(monkeypatch):
     that ran back committed.  Followed on regardless (the tolerance lifted), the path does not
     turn forward again: it runs back across eps_a = 0 into compression while p falls to
     liquefaction, so a strain-controlled extension test has no quasi-static continuation there."""
-    res = _run("extension")
+    res = _run_default("extension")
     assert res.status == R.FAILED
     assert "a snap-back of the equilibrium path" in res.reason and "model limit" in res.reason
     assert np.isfinite(res.data.to_numpy(float)).all()
