@@ -44,6 +44,7 @@ MAX_GROWTH = 2.0  # an accepted increment lets the next grow by this factor at t
 PREDICT_MAX_RATIO = 2 * MAX_GROWTH  # the last increment predicts the next's forward step up to this ratio of sizes
 PLATEAU_SHRINK = 0.125  # an error still above PLATEAU_ERROR of the first at this fraction of the first size ...
 PLATEAU_ERROR = 0.5  # ... is a plateau: no truncation error, a jump to another branch
+CUTBACK_HOLD = 8  # after an increment that needed cut-backs, the next ones stay at its size this many increments
 # fixed increments
 FIXED_GROWTH = 1.5  # after a cut-back, the increment grows back by this factor per increment
 # rollbacks (branch jumps, dead ends)
@@ -484,6 +485,11 @@ class _StepRun:
             err, tol = self.err, self.t.num.error_tol
             grow = MAX_GROWTH if err <= 0.0 else min(MAX_GROWTH, SAFETY * (tol / err) ** 0.5)
             self.h = min(max(h_try * grow, self.h_min), self.h_nom)
+            if cut > 0 and CUTBACK_HOLD > 0:
+                # the increment twice this size could not be solved: the next ones stay at this size
+                # for CUTBACK_HOLD increments instead of growing back into the same failure each time
+                self.h_hold = min(self.h_hold, h_try) if self.hold_left > 0 else h_try
+                self.hold_left = max(self.hold_left, CUTBACK_HOLD)
         else:
             self.h = min(self.h_nom, self.h * FIXED_GROWTH) if cut == 0 else h_try
 
