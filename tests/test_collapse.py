@@ -128,23 +128,34 @@ def test_a_collapse_at_constant_strain_is_followed_to_liquefaction(path):
 
 
 @pytest.mark.slow
-def test_the_rows_it_adds_are_the_path_the_axial_strain_drive_creeps_along(monkeypatch):
-    """An independent reference for the rows the mean-stress drive adds: without it, and with
-    16 cut-backs instead of 12 (and no rollbacks, which would only redo the same path), the
-    axial-strain drive creeps a little further down the same vertical stress path (increments
-    of 2e-11) before it stops.  Where both went, q at the same p agrees, and so does eps_a."""
+def test_the_mean_stress_drive_follows_the_path_of_the_axial_strain_drive(monkeypatch):
+    """An independent check of the rows the mean-stress drive adds: the two drives over the same
+    stretch of the vertical path.  The axial-strain drive alone goes down to p = 2.11 kPa; made
+    to fail below 3 kPa, the run switches to the mean-stress drive at 2.77 kPa.  Between 2.77 and
+    2.11 kPa (38 rows of the axial-strain drive), q and eps_a at the same p agree within the
+    increments' error tolerance (5e-3 of q; 1 % of the collapse strain)."""
     res = _run_default("compression")
-    monkeypatch.setattr(R._StepRun, "_collapse", lambda self, failure: R._NOT_FOLLOWED)
-    monkeypatch.setattr(R, "MAX_ROLLBACK_STREAK", 0)
-    ref = _run("compression", {"max_cutbacks": 16})
-    assert ref.status == R.FAILED and "no descent" in ref.reason
+    p, q, e = res.column("p_kPa"), res.column("q_kPa"), res.column("eps_a")
     i = _collapse_rows(res)
-    p, q, e = res.column("p_kPa")[i:], res.column("q_kPa")[i:], res.column("eps_a")[i:]
-    pr, qr, er = ref.column("p_kPa"), ref.column("q_kPa"), ref.column("eps_a")
-    sel = (pr >= p.min()) & (pr < p[0])
-    assert sel.sum() >= 5, "the reference does not reach below the collapse's start"
-    assert np.abs(np.interp(pr[sel], p[::-1], q[::-1]) - qr[sel]).max() <= 1e-3 * np.abs(qr[sel]).max()
-    assert np.abs(np.interp(pr[sel], p[::-1], e[::-1]) - er[sel]).max() <= R.SNAP_BACK_TOL * abs(e[0])
+    solve = R.solve_mixed
+
+    def failing_below_3_kPa(mat, state, sigma, r, D, tol):
+        if r.N[0, 0] == 1.0 and float(np.mean(sigma[:3])) < 3.0:  # the axial-strain row
+            raise R.ControlFailure("made to fail")
+        return solve(mat, state, sigma, r, D, tol=tol)
+
+    monkeypatch.setattr(R, "solve_mixed", failing_below_3_kPa)
+    early = _run("compression")
+    assert early.status == R.LIQUEFIED, early.reason
+    j = _collapse_rows(early)
+    pe, qe, ee = early.column("p_kPa")[j:], early.column("q_kPa")[j:], early.column("eps_a")[j:]
+    assert 2.5 < pe[0] < 3.0 and p[i] < 2.2
+    sel = (p[:i + 1] < pe[0]) & (p[:i + 1] >= p[i])
+    assert sel.sum() >= 20
+    dq = np.interp(p[:i + 1][sel], pe[::-1], qe[::-1]) - q[:i + 1][sel]
+    de = np.interp(p[:i + 1][sel], pe[::-1], ee[::-1]) - e[:i + 1][sel]
+    assert np.abs(dq).max() <= NUM.error_tol * np.abs(q[:i + 1][sel]).max()
+    assert np.abs(de).max() <= R.SNAP_BACK_TOL * abs(e[i])
 
 
 @pytest.mark.slow

@@ -487,8 +487,10 @@ class _StepRun:
             self.h = min(max(h_try * grow, self.h_min), self.h_nom)
             if cut > 0 and CUTBACK_HOLD > 0:
                 # the increment twice this size could not be solved: the next ones stay at this size
-                # for CUTBACK_HOLD increments instead of growing back into the same failure each time
-                self.h_hold = min(self.h_hold, h_try) if self.hold_left > 0 else h_try
+                # (never below the smallest adaptive one, where every increment starts without the
+                # hold) for CUTBACK_HOLD increments instead of growing back into the same failure
+                held = min(self.h_hold, h_try) if self.hold_left > 0 else h_try
+                self.h_hold = max(self.h_min, held)
                 self.hold_left = max(self.hold_left, CUTBACK_HOLD)
         else:
             self.h = min(self.h_nom, self.h * FIXED_GROWTH) if cut == 0 else h_try
