@@ -366,14 +366,7 @@ class _StepRun:
         h_try = min(self.h, self.h_hold) if self.hold_left > 0 else self.h
         h_try, last = self.kind.clip(h_try, t.ctx, q_old)
         sol, h_try, last, cut = self._solve(q_old, h_try, last)
-        q_new = t.quantities(sol)
-        events = self.targets.crossed(q_old, q_new)
-        rev = self.kind.reversal(q_new, t.ctx)
-        if rev is not None:
-            events.append(rev)
-        event = events[0] if events else None
-        if event is not None:
-            sol, h_try, q_new = self._land(event, q_old, sol, q_new, h_try)
+        event, sol, h_try, q_new = self._event(q_old, sol, t.quantities(sol), h_try)
         self._commit(sol, h_try, q_new)
         self._next_size(h_try, cut)
         if q_new["p_kPa"] < t.num.liquefaction_p_kPa:
@@ -432,6 +425,18 @@ class _StepRun:
             r = h / h_p
             dsig, deps = dsig - r * dsig_p, deps - r * deps_p
         return local_error(dsig, deps, self.t.D, p_kPa)
+
+    def _event(self, q_old: dict, sol: _Solution, q_new: dict, h: float, drive=None):
+        """The first event a solved increment passed (an until target, a reversal), landed on by
+        ``_land``: (event or None, solution, size, quantities)."""
+        events = self.targets.crossed(q_old, q_new)
+        rev = self.kind.reversal(q_new, self.t.ctx)
+        if rev is not None:
+            events.append(rev)
+        if not events:
+            return None, sol, h, q_new
+        sol, h, q_new = self._land(events[0], q_old, sol, q_new, h, drive)
+        return events[0], sol, h, q_new
 
     def _land(self, event, q_old: dict, sol: _Solution, q_new: dict, h_try: float, drive=None):
         """Land the increment on the event's target by secant iterations on its size (of the
@@ -556,10 +561,6 @@ class _StepRun:
             return _NOT_FOLLOWED
         t, num = self.t, self.t.num
         q_start = t.quantities()
-        t.stats["collapses"] = t.stats.get("collapses", 0) + 1
-        t.notes.append(f"step {self.si + 1}: the effective stress collapses at constant strain from eps_a = "
-                       f"{_num(q_start['eps_a'], fixed='.5f')}, p = {_num(q_start['p_kPa'], ' kPa')}, where no "
-                       f"increment of axial strain can be solved; followed by the mean effective stress")
         h = COLLAPSE_FIRST * q_start["p_kPa"]
         taken = 0
         sign = self.kind.axial_sign(t.ctx)
@@ -584,20 +585,18 @@ class _StepRun:
                                         f"{h:.3g} kPa), following a collapse at constant strain from "
                                         f"p = {_num(q_start['p_kPa'], ' kPa')} by the mean effective stress") from None
                     h *= 0.5
-            q_new = t.quantities(sol)
-            events = self.targets.crossed(q_old, q_new)
-            rev = self.kind.reversal(q_new, t.ctx)
-            if rev is not None:
-                events.append(rev)
-            event = events[0] if events else None
-            if event is not None:
-                sol, h, q_new = self._land(event, q_old, sol, q_new, h, drive)
+            event, sol, h, q_new = self._event(q_old, sol, t.quantities(sol), h, drive)
             if furthest - sign * q_new["eps_a"] > back_tol:
                 raise self._runs_back(failure, drive, q_start, q_old, q_new, sol, h, sign)
             furthest = max(furthest, sign * q_new["eps_a"])
             de = sign * float(sol.deps[0])
             forward = de > 0.0 and float(np.abs(sol.sigma - t.ctx.sigma).max()) <= self.s0 * de
             self._commit(sol, h, q_new)
+            if taken == 0:
+                t.stats["collapses"] = t.stats.get("collapses", 0) + 1
+                t.notes.append(f"step {self.si + 1}: the effective stress collapses at constant strain from eps_a = "
+                               f"{_num(q_start['eps_a'], fixed='.5f')}, p = {_num(q_start['p_kPa'], ' kPa')}, where "
+                               f"no increment of axial strain can be solved; followed by the mean effective stress")
             taken += 1
             t.stats["collapse_increments"] = t.stats.get("collapse_increments", 0) + 1
             if q_new["p_kPa"] < num.liquefaction_p_kPa:
