@@ -75,7 +75,7 @@ def test_the_drive_asks_for_a_fall_of_p_at_constant_volume(direction):
     assert np.array_equal(r.b[1:], rs.b[1:])
 
 
-def _run(path, numerics=None):
+def _run(path, numerics=None, law=None):
     initial = {"p_kPa": 100.0 if path == "cycles" else 200.0, "e0": 0.35}
     steps = {"compression": [{"kind": "triaxial", "drainage": "undrained",
                               "until": {"eps_a": 0.15, "liquefaction": True}}],
@@ -83,7 +83,8 @@ def _run(path, numerics=None):
                             "until": {"eps_a": -0.15, "liquefaction": True}}],
              "cycles": [{"kind": "cyclic_triaxial", "drainage": "undrained", "control": "stress",
                          "amplitude_q_kPa": 30.0, "until": {"cycles": 5, "eps_a_da": 0.05, "liquefaction": True}}]}[path]
-    cfg = C.config_from_dict({"sand": {"name": "loose", "source": "robustness sweep, Hostun set 4", "parameters": LOOSE},
+    cfg = C.config_from_dict({"sand": {"name": "loose", "source": "robustness sweep, Hostun set 4",
+                                       "parameters": {**LOOSE, **(law or {})}},
                               "numerics": numerics or {},
                               "tests": [{"name": path, "initial": initial, "steps": steps}]})
     return run_test(cfg, cfg.tests[0])
@@ -198,3 +199,18 @@ def test_a_note_reaches_the_csv_header_and_the_summary(tmp_path):
         assert (f"# note: {note}\n" in text) == bool(notes)
         assert pd.read_csv(tmp_path / "t.csv", comment="#").shape == (2, 7)
         assert summarize(res).get("notes") == (notes or None)
+
+
+@pytest.mark.slow
+def test_a_run_back_at_an_ordinary_stiffness_is_no_model_limit():
+    """The same set under Chang & Hicher's hyperbola (h as the sweep draws it for that law): its
+    cycles collapse at p = 2.2 kPa, and the first increment of p already runs back, by 2.0e-6 for
+    0.022 kPa, with its stress changing only 1.2 times faster per axial strain than in the step's
+    first increment: an unloading at an ordinary stiffness, not the collapse going on.  The stop
+    keeps the axial-strain drive's own reason and is not called a snap-back of the equilibrium
+    path."""
+    res = _run("cycles", law={"hardening_scale": "chang_hicher", "hardening_memory": "none", "h": 34.15240013985533})
+    assert res.status == R.FAILED
+    assert "no descent" in res.reason and "or another branch" in res.reason
+    assert "a snap-back of the equilibrium path" not in res.reason and "model limit" not in res.reason
+    assert np.isfinite(res.data.to_numpy(float)).all()
