@@ -35,7 +35,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from granlab import config as C  # noqa: E402
-from granlab.driver.run import reason_class  # noqa: E402
+from granlab.driver.run import model_limit, reason_class  # noqa: E402
 
 CALIB = yaml.safe_load(open(ROOT / "configs" / "calibrate_karlsruhe.yaml"))
 SANDS = {n: yaml.safe_load(open(C.REPO_SANDS / f"{f}.yaml"))
@@ -240,18 +240,6 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
         if pool:
             pool.shutdown()
     return rows
-
-
-MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a snap-back of the equilibrium path")
-
-
-def model_limit(reason: str) -> bool:
-    """A stop the model itself causes (a contact past the limit point of its force-slip law,
-    the coordination number at zero, an undrained collapse whose equilibrium path runs back in
-    axial strain, shown continuous: ``run._StepRun._runs_back``), not the solver.  A fold of the contacts' equilibrium
-    counts as the solver's: with the ratios alpha^b, alpha^d lagged it is partly the
-    formulation's (docs/robustness.md)."""
-    return any(k in reason for k in MODEL_LIMITS)
 
 
 def report(rows: list[dict], command: str) -> str:

@@ -66,9 +66,10 @@ class NumericsConfig(_Strict):
         _SOLVER.nv_update, description="contacts per volume N/V within an increment: at its end, solved with it "
         "(implicit), or at its start (lagged: the committed forces then meet the next increment out of balance "
         "by the change of N/V)")
-    bounds_update: Literal["lagged", "implicit"] = Field(
-        _SOLVER.bounds_update, description="bounding and dilatancy ratios alpha^b, alpha^d within an increment: "
-        "at its start (lagged) or at its end, solved with it (implicit)")
+    bounds_update: Literal["auto", "lagged", "implicit"] = Field(
+        "auto", description="bounding and dilatancy ratios alpha^b, alpha^d within an increment: at its start "
+        "(lagged), at its end, solved with it (implicit), or lagged with a test they stop on a solver failure "
+        "rerun whole implicit (auto)")
     bounds_tol: Num = Field(_SOLVER.bounds_tol, ge=0, le=1, description="implicit ratios: settled where they equal "
                             "their end values to this fraction of their change over the increment, else the closest "
                             "are taken (0: the fixed point to 1e-10, an increment whose ratios do not settle is cut "

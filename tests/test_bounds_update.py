@@ -162,3 +162,90 @@ def test_ratios_that_do_not_settle_take_the_closest_not_a_cut_back():
     assert imp["q_kPa"].max() == pytest.approx(lag["q_kPa"].max(), rel=0.02)
     assert imp["q_kPa"].iloc[-1] == pytest.approx(lag["q_kPa"].iloc[-1], rel=0.02)
     assert imp["q_kPa"].max() > 1.5 * imp["q_kPa"].iloc[-1]  # the steep softening is there
+
+
+def _result(status: str, reason: str):
+    from granlab.driver.run import Result
+
+    return Result("t", [], status, reason)
+
+
+def test_auto_reruns_solver_stops_only():
+    """numerics.bounds_update: auto reruns implicit a test stopped by the solver (the material
+    Newton, the budget of increments, an error that does not shrink), not one stopped by the
+    model (a limit point of a contact, the coordination number, a snap-back) or by its programme
+    (the strain limit, a drained unloading to zero stress, an initial state the model refuses)."""
+    from granlab.driver.run import rerun_implicit
+
+    at = "step 1 (triaxial) stopped at eps_a = 0.03469, p = 1482.26 kPa, q = 3246.78 kPa, e = 1.0872: "
+    solver = ["material point: no descent along the Newton or minimum-norm direction (residual 1.00e-06)",
+              "used its budget of 5000 increments (numerics.max_increments) before an end condition was met",
+              "the local error stays at 3.1e-02 of p however small the increment (down to 1e-09)"]
+    model = ["material point: void ratio e = 1.66 gives a coordination number n_c = -8.2e-10 <= 0",
+             "material point: contact law failed: ...; the contact is at a limit point of its force-slip law",
+             "a snap-back of the equilibrium path: the effective stress collapses at constant strain"]
+    programme = ["|eps_a| passed the strain limit of 0.5 (50 %) before an end condition was met",
+                 "p fell below numerics.liquefaction_p_kPa = 1 kPa in a drained step: the sample is unloaded"]
+    assert all(rerun_implicit(_result("failed", at + r)) for r in solver)
+    assert not any(rerun_implicit(_result("failed", at + r)) for r in model + programme)
+    assert not rerun_implicit(_result("failed", "initial state (p = 100 kPa, e0 = 2): material point: ..."))
+    assert not rerun_implicit(_result("completed", ""))
+    assert not rerun_implicit(_result("liquefied", "p fell below 1.0 kPa in step 1"))
+
+
+def test_auto_keeps_a_lagged_run_that_reaches_its_end():
+    """A test the lagged ratios complete is not rerun: under auto it is the lagged run, row for row."""
+    tests = [{"name": "d", "initial": {"p_kPa": 100.0, "e0": 0.60},
+              "steps": [{"kind": "triaxial", "until": {"eps_a": 0.01}}]}]
+    sand = C.load_sand(C.REPO_SANDS / "hostun.yaml")
+    runs = {}
+    for mode in ("auto", "lagged"):
+        cfg = C.config_from_dict({"sand": {"name": sand.name, "source": "s", "parameters": sand.parameters.model_dump()},
+                                  "numerics": {"bounds_update": mode}, "tests": tests})
+        runs[mode] = run_test(cfg, cfg.tests[0])
+    assert C.NumericsConfig().bounds_update == "auto"  # the default
+    assert runs["auto"].status == runs["lagged"].status == "completed"
+    np.testing.assert_array_equal(runs["auto"].data.to_numpy(), runs["lagged"].data.to_numpy())
+    assert "bounds_update" not in runs["auto"].meta and not runs["auto"].notes
+
+
+@pytest.mark.slow
+def test_auto_reruns_the_lag_oscillation_implicit():
+    """The dense drained test of sweep set 20 that the lagged ratios cannot finish (their period-two
+    oscillation spends the budget of increments, the test above): under the default auto it is
+    rerun whole with the ratios implicit, and its rows are those of the implicit run, with a note
+    that says why; the run time counts both runs."""
+    par = dict(KARLSRUHE_20)
+    e_c = par["e_ref"] * np.exp(-par["lambda"] * 4.0 ** par["xi"])
+    tests = [{"name": "d", "initial": {"p_kPa": 400.0, "e0": 0.85 * e_c},
+              "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]
+    runs = {}
+    for mode in ("auto", "implicit"):
+        cfg = C.config_from_dict({"sand": {"name": "k20", "source": "robustness sweep", "parameters": par},
+                                  "numerics": {"bounds_update": mode}, "tests": tests})
+        runs[mode] = run_test(cfg, cfg.tests[0])
+    auto, imp = runs["auto"], runs["implicit"]
+    assert auto.status == imp.status == "completed", auto.reason
+    np.testing.assert_array_equal(auto.data.to_numpy(), imp.data.to_numpy())
+    assert auto.meta["bounds_update"] == "implicit"
+    assert "used its budget of 5000 increments" in auto.notes[0] and "rerun whole" in auto.notes[0]
+    assert auto.run_time_s > imp.run_time_s
+
+
+@pytest.mark.slow
+def test_auto_keeps_the_lagged_stop_where_the_rerun_stops_too():
+    """Undrained compression of the same set folds at eps_a = 0.02 % lagged (test_fold.py); rerun
+    implicit it stops too (further on): the lagged stop stands, its hint to try the implicit ratios
+    replaced by what the rerun gave, and a note gives the rerun's stop."""
+    cfg = C.config_from_dict({
+        "sand": {"name": "karlsruhe-20", "source": "robustness sweep", "parameters": KARLSRUHE_20},
+        "tests": [{"name": "u", "initial": {"p_kPa": 200.0, "e0": 0.7367349706157775},
+                   "steps": [{"kind": "triaxial", "drainage": "undrained",
+                              "until": {"eps_a": 0.15, "liquefaction": True}}]}]})
+    res = run_test(cfg, cfg.tests[0])
+    assert res.status == "failed"
+    assert "stopped at eps_a = 0.000" in res.reason and "a fold of the contacts' equilibrium" in res.reason
+    assert "implicit may avoid it" not in res.reason and "with them implicit the rerun stopped too" in res.reason
+    assert len(res.notes) == 1 and res.notes[0].startswith("rerun whole with the ratios implicit")
+    assert "stopped at eps_a = " in res.notes[0]
+    assert "bounds_update" not in res.meta

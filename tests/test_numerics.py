@@ -23,9 +23,21 @@ def test_the_config_and_the_material_share_these_fields():
     assert shared == set(SHARED)
 
 
-@pytest.mark.parametrize("name", sorted(SHARED))
+@pytest.mark.parametrize("name", sorted(set(SHARED) - {"bounds_update"}))
 def test_each_shared_default_agrees_and_is_unchanged(name):
     assert getattr(C.NumericsConfig(), name) == getattr(Numerics(), name) == SHARED[name]
+
+
+def test_the_bounds_update_default_is_lagged_with_an_implicit_rerun():
+    """The config's default ``auto`` is the material's ``lagged`` (the driver reruns implicit a test
+    the lagged ratios stop on a solver failure, ``run.run_test``); the two explicit choices pass as named."""
+    assert C.NumericsConfig().bounds_update == "auto"
+    assert Numerics().bounds_update == SHARED["bounds_update"]
+    cfg = C.load_config(CONFIGS / "quickstart.yaml")
+    assert build_material(cfg, cfg.tests[0]).numerics.bounds_update == "lagged"
+    for mode in ("lagged", "implicit"):
+        c = cfg.updated_copy(numerics={"bounds_update": mode})
+        assert build_material(c, c.tests[0]).numerics.bounds_update == mode
 
 
 def test_the_driver_hands_every_shared_field_on():

@@ -146,7 +146,8 @@ def build_material(cfg: C.Config, test: C.TestConfig) -> Material:
     num = cfg.numerics
     numerics = Numerics(rule=num.rule, contact_tol=num.contact_tol, contact_substeps=num.contact_substeps,
                         equilibrium_tol=num.equilibrium_tol, nv_update=num.nv_update,
-                        bounds_update=num.bounds_update, bounds_tol=num.bounds_tol)
+                        bounds_update="lagged" if num.bounds_update == "auto" else num.bounds_update,
+                        bounds_tol=num.bounds_tol)
     return Material.from_sand(cfg.sand.parameters, cfg.effective_fabric, test.omega_deg, numerics)
 
 
@@ -664,7 +665,59 @@ class _StepRun:
 
 def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None) -> Result:
     """Run one test of a config.  Never raises for a simulation problem: the
-    Result says how the test ended."""
+    Result says how the test ended.
+
+    With ``numerics.bounds_update: auto`` the ratios alpha^b, alpha^d are lagged, and a test they
+    stop on a failure of the solver (``rerun_implicit``) is run again whole with them implicit; the
+    rerun's result is kept where it reaches the test's end, with a note, else the lagged one, with
+    the rerun's stop in a note.  The lag is a fixed-point iteration of the ratios with one step per
+    increment, which oscillates or folds where their feedback on the stress is strong
+    (docs/model_choices.md, "The bounding and dilatancy ratios in the increment")."""
+    res = _run_test(cfg, test, material)
+    if material is not None or cfg.numerics.bounds_update != "auto" or not rerun_implicit(res):
+        return res
+    cfg_i = cfg.updated_copy(numerics={"bounds_update": "implicit"}, tests=[test.name])
+    res_i = _run_test(cfg_i, cfg_i.tests[0], None)
+    lagged = f"with the ratios alpha^b, alpha^d lagged the test stopped ({res.reason})"
+    if res_i.completed:
+        res_i.run_time_s += res.run_time_s
+        res_i.meta["bounds_update"] = "implicit"
+        res_i.notes.insert(0, f"{lagged}; it was rerun whole with them implicit (numerics.bounds_update: auto), "
+                              f"which these rows are")
+        return res_i
+    res.run_time_s += res_i.run_time_s
+    res.reason = res.reason.replace(_IMPLICIT_HINT, "with them implicit the rerun stopped too")
+    res.notes.append(f"rerun whole with the ratios implicit (numerics.bounds_update: auto), the test stopped "
+                     f"too ({res_i.reason})")
+    return res
+
+
+# the stops a parameter set itself causes, not the solver (``model_limit``)
+MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a snap-back of the equilibrium path")
+# the solver's stops that the implicit ratios may avoid (``rerun_implicit``)
+_IMPLICIT_HINT = "numerics.bounds_update: implicit may avoid it"  # homogenize.fold_note, lagged
+_SOLVER_STOPS = ("material point:", "used its budget of", "the local error stays at")
+
+
+def model_limit(reason: str) -> bool:
+    """A stop the model itself causes (a contact past the limit point of its force-slip law, the
+    coordination number at zero, an undrained collapse whose equilibrium path runs back in axial
+    strain, shown continuous: ``_StepRun._runs_back``), not the solver.  A fold of the contacts'
+    equilibrium counts as the solver's: with the ratios alpha^b, alpha^d lagged it is partly the
+    formulation's (docs/robustness.md)."""
+    return any(k in reason for k in MODEL_LIMITS)
+
+
+def rerun_implicit(res: Result) -> bool:
+    """Whether a test stopped on a failure of the solver that the implicit ratios alpha^b, alpha^d may
+    avoid: the material point's Newton, the budget of increments, an error that does not shrink;
+    not a limit of the model (``model_limit``), nor a stop the loading programme causes (the
+    strain limit, a drained unloading to zero stress, an initial state the model cannot take)."""
+    return (res.status == FAILED and not model_limit(res.reason)
+            and any(k in res.reason for k in _SOLVER_STOPS) and " stopped at " in res.reason)
+
+
+def _run_test(cfg: C.Config, test: C.TestConfig, material: Material | None) -> Result:
     t0 = time.perf_counter()
     sig0 = test.initial.stress()
     stats = dict(increments=0, cutbacks=0, rejected=0, rollbacks=0)
