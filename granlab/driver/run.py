@@ -65,6 +65,11 @@ COLLAPSE_MAX = 0.05  # an increment of p: at most this fraction of p
 COLLAPSE_GROWTH = 1.5  # after a solved increment of p, the next grows by this factor
 SNAP_BACK_TOL = 0.01  # eps_a running back by more than this fraction of the leg's strain: a snap-back
 SNAP_BACK_SCALING = 0.5  # ... where a quarter of the increment runs back by at most this fraction as much
+# a step driven by eps_a that cannot go on, followed by its dissipation through a snap-back (_snap_through)
+SNAP_FIRST = 1e-3  # the first increment of dissipation: this fraction of the step's largest increment
+SNAP_GROWTH = 1.5  # after a solved increment of dissipation, the next grows by this factor
+SNAP_ELASTIC = 1.0  # S_ref: this fraction of the elastic compliance at the test's start, scaled to p by n_e
+SNAP_HOLD = 8  # a path that goes forward at once is followed by this many increments of dissipation first
 
 
 def _num(v: float, unit: str = "", fixed: str = ".2f") -> str:
@@ -284,6 +289,7 @@ class _TestRun:
         try:
             try:
                 _, _, self.D, _ = self.mat.update(self.state, np.zeros(6))
+                self.D_init, self.p_init = self.D.copy(), max(abs(float(np.mean(self.ctx.sigma[:3]))), 1.0)
             except (IncrementFailure, MaterialError) as exc:
                 raise TestFailure(0, test.steps[0].kind, self.quantities(),
                                   f"the material cannot be evaluated at the initial state: {exc}") from None
@@ -327,6 +333,8 @@ class _StepRun:
         self.rollbacks, self.streak, self.furthest = 0, 0, 0
         self.h_hold, self.hold_left = np.inf, 0  # after a rollback: increments stay below h_hold
         self.s0 = None  # max |d sigma| / |d eps_a| [kPa] of the step's first committed increment
+        self.at_failure = None  # the committed state where an increment last failed furthest on (_Snapshot)
+        self.snapped = None  # the at_failure that _snap_through last started from
 
     def fail(self, q: dict, reason: str) -> TestFailure:
         """The failure of this step at the state q."""
@@ -342,11 +350,21 @@ class _StepRun:
                 end = self._increment()
             except _Rollback as rb:
                 end = self._collapse(rb.failure)
+                if end is _NOT_FOLLOWED and self._softening():
+                    end = self._snap_through(rb.failure)
                 if end is _NOT_FOLLOWED:
-                    if not self._can_roll_back():
+                    if self._further_failure():
+                        self.at_failure = self._snapshot()
+                    if self._can_roll_back():
+                        self._roll_back(rb)
+                        continue
+                    if self.at_failure is self.snapped:  # followed from here once already
                         raise rb.failure from None
-                    self._roll_back(rb)
-                    continue
+                    self._restore(self.at_failure)
+                    self.snapped = self.at_failure
+                    end = self._snap_through(rb.failure)
+                    if end is _NOT_FOLLOWED:
+                        raise rb.failure from None
             if end is not None:
                 return end
 
@@ -471,8 +489,7 @@ class _StepRun:
         t, ctx = self.t, self.t.ctx
         if self.s0 is None and sol.deps[0] != 0.0:
             self.s0 = float(np.abs(sol.sigma - ctx.sigma).max()) / abs(float(sol.deps[0]))
-        self.history.append(_Snapshot(t.state, t.D, ctx.saved(), len(t.rows), len(t.snaps), t.n_rose, h,
-                                      self.n_inc))
+        self.history.append(self._snapshot(h))
         if len(self.history) > ROLLBACK_DEPTH:
             self.history.pop(0)
         self.hold_left = max(0, self.hold_left - 1)
@@ -641,6 +658,151 @@ class _StepRun:
         return self.fail(q_old, f"{failure.reason}; {seen}: a snap-back, which a strain-controlled test cannot "
                          f"follow, or another branch")
 
+    def _s_ref(self) -> np.ndarray | None:
+        """S_ref of ``steps.DissipationDrive`` [1/kPa]: SNAP_ELASTIC times the compliance of the test's
+        initial state (elastic: the contacts inside their yield surfaces), scaled from its p to the
+        committed one by the contact stiffness law k_n ~ f_n^n_e (stiffer with p: no more compliant
+        than the elastic compliance here); None where it cannot be inverted."""
+        t = self.t
+        try:
+            S = np.linalg.inv(t.D_init)
+        except np.linalg.LinAlgError:
+            return None
+        p = max(abs(t.ctx.mean_stress()), 1.0)
+        scale = SNAP_ELASTIC * (t.p_init / p) ** float(t.mat.params.ne) if p > t.p_init else SNAP_ELASTIC
+        return scale * S if np.all(np.isfinite(S)) else None
+
+    def _snap_through(self, failure: TestFailure) -> str | None:
+        """Follow the equilibrium path by its dissipation where the axial strain can no longer drive it.
+
+        A step driven by eps_a whose increment cannot be solved after its cut-backs and rollbacks goes on
+        with increments of dissipation (``steps.DissipationDrive``): from SNAP_FIRST of the step's largest
+        increment, growing by SNAP_GROWTH up to it, halved where they fail.  Where the path runs back in
+        eps_a (a snap-back: past a limit point of the strain the stress falls with the strain turning back,
+        as a strain-controlled test cannot follow quasi-statically) and comes forward again, the increment
+        that passes the strain it stopped at is landed on it, the rows of the loop are left out of the
+        results (their states stay: the path went through them) and the step goes on driven by eps_a from
+        there: the stress drops at that strain, as in a stiff strain-controlled test, with a note.  Where
+        the path goes forward at once, the step goes on driven by eps_a after SNAP_HOLD increments of
+        dissipation (each a solved increment of the path; none is left out).  Where it runs back past
+        the start of the leg of loading, it stops: a snap-back.  Returns _NOT_FOLLOWED where the step
+        has no such drive or its first increment fails (``failure`` stands)."""
+        S_ref = self._s_ref()
+        drive = self.kind.dissipation_drive(S_ref) if S_ref is not None else None
+        if drive is None:
+            return _NOT_FOLLOWED
+        t, num = self.t, self.t.num
+        q_start = t.quantities()
+        sign = self.kind.axial_sign(t.ctx)
+        stop = float(t.ctx.eps[0])
+        leg0 = sign * self.kind.leg_start(t.ctx)
+        lowest, n_rows, taken = sign * stop, len(t.rows), 0
+        h = SNAP_FIRST * self.h_nom
+        while True:
+            self._check_budget()
+            q_old = self.q_prev if self.q_prev is not None else t.quantities()
+            drive.S_ref = self._s_ref()
+            cut = 0
+            while True:
+                try:
+                    sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, drive.restriction(t.ctx, h), t.D,
+                                                 tol=num.control_tol))
+                    break
+                except ControlFailure as exc:
+                    cut += 1
+                    t.stats["cutbacks"] += 1
+                    if exc.final or cut > num.max_cutbacks:
+                        if taken == 0:
+                            return _NOT_FOLLOWED
+                        raise self.fail(q_old, f"{exc.reason} after {cut - 1} cut-backs (an increment of "
+                                        f"dissipation of {h:.3g} of p), following the equilibrium path by its "
+                                        f"dissipation from eps_a = {_num(stop, fixed='.5f')}, where no increment "
+                                        f"of axial strain can be solved") from None
+                    h *= 0.5
+            if self.adaptive and h > SNAP_FIRST * self.h_min:
+                err = local_error(sol.sigma - t.ctx.sigma, sol.deps, t.D, q_old["p_kPa"])
+                if err > num.error_tol:
+                    t.stats["rejected"] += 1
+                    h *= max(MIN_SHRINK, SAFETY * (num.error_tol / err) ** 0.5)
+                    continue
+            q_new = t.quantities(sol)
+            ran_back = lowest < sign * stop
+            passes = sign * q_new["eps_a"] > sign * stop
+            event = None
+            if passes and ran_back:
+                sol, h, q_new = self._land(("snap", "eps_a", stop), q_old, sol, q_new, h, drive)
+            else:
+                event, sol, h, q_new = self._event(q_old, sol, q_new, h, drive)
+            self._commit(sol, h, q_new)
+            taken += 1
+            t.stats["snap_increments"] = t.stats.get("snap_increments", 0) + 1
+            lowest = min(lowest, sign * q_new["eps_a"])
+            if q_new["p_kPa"] < num.liquefaction_p_kPa:
+                return self._liquefied(q_new)
+            if passes and (ran_back or taken >= SNAP_HOLD):
+                if ran_back:
+                    del t.rows[n_rows:-1]  # the loop's rows: a strain-controlled test passes them by
+                    self.history.clear()  # no rollback into the loop
+                    self.at_failure = None
+                    t.stats["snap_throughs"] = t.stats.get("snap_throughs", 0) + 1
+                    t.notes.append(
+                        f"step {self.si + 1}: at eps_a = {_num(stop, fixed='.5f')} (q = {_num(q_start['q_kPa'], ' kPa')}, "
+                        f"p = {_num(q_start['p_kPa'], ' kPa')}) the equilibrium path snaps back: followed by its "
+                        f"dissipation, eps_a runs back to {_num(sign * lowest, fixed='.5f')} and comes forward again "
+                        f"at q = {_num(q_new['q_kPa'], ' kPa')}, p = {_num(q_new['p_kPa'], ' kPa')}; the rows "
+                        f"drop there, at constant strain, as in a strain-controlled test (the {taken} increments "
+                        f"of the loop are left out)")
+                self.h = self.h_nom * ADAPTIVE_FIRST_FRACTION if self.adaptive else self.h_nom
+                self.prev = None
+                return self._after(event, q_new)
+            end = self._after(event, q_new)
+            if end is not None:
+                return end
+            if lowest < leg0:
+                raise self.fail(q_new, f"{failure.reason}; followed by its dissipation, the equilibrium path runs "
+                                f"back in axial strain past the start of the leg of loading (to eps_a = "
+                                f"{_num(q_new['eps_a'], fixed='.5f')}): a snap-back of the equilibrium path that "
+                                f"does not come forward again (a model limit of this parameter set)")
+            h = min(h * SNAP_GROWTH, self.h_nom)
+
+    def _softening(self) -> bool:
+        """Whether the last committed increment lowered the deviatoric stress in the loading direction
+        (sign q falls while eps_a moves on): a descending branch, where a snap-back may follow."""
+        if not self.history:
+            return False
+        ctx, before = self.t.ctx, self.history[-1].ctx
+        sign = self.kind.axial_sign(ctx)
+        dq = (float(ctx.sigma[0] - ctx.sigma[2]) - float(before["sigma"][0] - before["sigma"][2]))
+        return sign * dq < 0.0 and sign * float(ctx.eps[0] - before["eps"][0]) > 0.0
+
+    def _further_failure(self) -> bool:
+        """Whether an increment that failed from the committed state is the step's first failure, or
+        one further on in eps_a than the last kept (``at_failure``) from a state in balance (not one of
+        the increments the equilibrium Newton accepted at its round-off stall, which the cut-backs
+        creep on with near a fold)."""
+        if self.at_failure is None:
+            return True
+        t = self.t
+        sign = self.kind.axial_sign(t.ctx)
+        further = sign * (float(t.ctx.eps[0]) - float(self.at_failure.ctx["eps"][0])) > 0.0
+        return further and (not t.rows or t.rows[-1]["residual"] <= t.num.equilibrium_tol)
+
+    def _snapshot(self, h: float = 0.0) -> _Snapshot:
+        """The committed state, to return to (h: the size of the increment taken from it)."""
+        t = self.t
+        return _Snapshot(t.state, t.D, t.ctx.saved(), len(t.rows), len(t.snaps), t.n_rose, h, self.n_inc)
+
+    def _restore(self, snap: _Snapshot) -> None:
+        """Return to the committed state ``snap``, its rows and counters."""
+        t = self.t
+        t.state, t.D, self.n_inc = snap.state, snap.D, snap.n_inc
+        t.ctx.restore(snap.ctx)
+        del t.rows[snap.n_rows:]
+        del t.snaps[snap.n_snaps:]
+        t.n_rose = snap.n_rose
+        self.q_prev = None
+        self.prev = None
+
     def _roll_back(self, rb: _Rollback) -> None:
         """Undo the last committed increment(s) and take them again in smaller ones; a failure met
         again before the furthest increment was passed undoes twice as many."""
@@ -650,15 +812,8 @@ class _StepRun:
             snap = self.history.pop()
         self.streak += 1
         self.rollbacks += 1
-        t = self.t
-        t.stats["rollbacks"] += 1
-        t.state, t.D, self.n_inc = snap.state, snap.D, snap.n_inc
-        t.ctx.restore(snap.ctx)
-        del t.rows[snap.n_rows:]
-        del t.snaps[snap.n_snaps:]
-        t.n_rose = snap.n_rose
-        self.q_prev = None
-        self.prev = None
+        self.t.stats["rollbacks"] += 1
+        self._restore(snap)
         self.h = self.h_hold = max(self.h_min, ROLLBACK_SHRINK * snap.h)
         self.hold_left = ROLLBACK_HOLD
 

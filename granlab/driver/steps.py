@@ -156,6 +156,11 @@ class StepKind:
         only an undrained step driven by its axial strain has one."""
         return None
 
+    def dissipation_drive(self, S_ref: np.ndarray) -> "DissipationDrive | None":
+        """The drive that follows the equilibrium path through a snap-back (``run._StepRun._snap_through``):
+        the kinds whose first row is their axial strain have one."""
+        return None
+
     def axial_sign(self, ctx: Context) -> float:
         """+1 where the step drives eps_a up, -1 where down."""
         return 1.0
@@ -186,6 +191,34 @@ class MeanStressDrive:
         self.kind._rhs(ctx, h, b, _Drift(ctx))
         b[0] = -h
         return Restriction(self.M, self.N, b, self.stress_rows)
+
+
+VOIGT_WORK = np.array([1.0, 1.0, 1.0, 2.0, 2.0, 2.0])  # sigma : d eps in Voigt form (tensor shear strains)
+
+
+class DissipationDrive:
+    """A step driven by the dissipation of its increments instead of its axial strain, the other rows
+    unchanged: ``restriction(ctx, h)`` asks for (sigma : d eps - sigma : S_ref d sigma) / p = h, the
+    work of the increment less the part an elastic compliance S_ref [1/kPa] would store, relative to p.
+
+    Along a plastic path it grows where the axial strain, at a snap-back, turns back; an elastic
+    unloading (d eps = S_e d sigma, sigma : d eps < 0) does not satisfy it with h > 0 as long as S_ref
+    is no more compliant than the elastic compliance S_e.  The row is linear in d sigma and d eps
+    (sigma that of the committed state), in units of strain."""
+
+    def __init__(self, kind: StepKind, S_ref: np.ndarray):
+        self.kind, self.S_ref = kind, S_ref
+        self.stress_rows = kind.stress_rows.copy()
+        self.stress_rows[0] = False
+
+    def restriction(self, ctx: Context, h: float) -> Restriction:
+        """The restriction of an increment of dissipation h [-] (relative to p) from the committed state ctx."""
+        M, N, b = self.kind.M.copy(), self.kind.N.copy(), np.zeros(6)
+        self.kind._rhs(ctx, 0.0, b, _Drift(ctx))
+        w = VOIGT_WORK * ctx.sigma / max(abs(ctx.mean_stress()), 1.0)
+        M[0, :], N[0, :] = -(w @ self.S_ref), w
+        b[0] = h
+        return Restriction(M, N, b, self.stress_rows)
 
 
 def _axial_lateral(kind: StepKind, M: np.ndarray, N: np.ndarray, lateral: str) -> None:
@@ -299,6 +332,10 @@ class Triaxial(StepKind):
         """Undrained: the drive of p (``MeanStressDrive``)."""
         return MeanStressDrive(self) if self.undrained else None
 
+    def dissipation_drive(self, S_ref):
+        """The drive of the dissipation (``DissipationDrive``)."""
+        return DissipationDrive(self, S_ref)
+
 
 class TrueTriaxial(StepKind):
     """Axial compression at constant p and constant b = (sigma_2 - sigma_3)/(sigma_1 - sigma_3)."""
@@ -362,6 +399,10 @@ class CyclicTriaxial(StepKind):
     def mean_stress_drive(self):
         """Undrained: the drive of p (``MeanStressDrive``)."""
         return MeanStressDrive(self) if self.undrained else None
+
+    def dissipation_drive(self, S_ref):
+        """The drive of the dissipation (``DissipationDrive``)."""
+        return DissipationDrive(self, S_ref)
 
     def start(self, ctx):
         """Loading first, no reversal yet."""
