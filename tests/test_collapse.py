@@ -208,9 +208,17 @@ def test_a_run_back_at_an_ordinary_stiffness_is_no_model_limit():
     0.022 kPa, with its stress changing only 1.2 times faster per axial strain than in the step's
     first increment: an unloading at an ordinary stiffness, not the collapse going on.  The stop
     keeps the axial-strain drive's own reason and is not called a snap-back of the equilibrium
-    path."""
-    res = _run("cycles", law={"hardening_scale": "chang_hicher", "hardening_memory": "none", "h": 34.15240013985533})
+    path (with the dissipation drive, which takes over from there, switched off; with it, the path
+    is followed on to liquefaction: tests/test_snap_through.py)."""
+    law = {"hardening_scale": "chang_hicher", "hardening_memory": "none", "h": 34.15240013985533}
+    orig = R._StepRun._snap_through
+    R._StepRun._snap_through = lambda self, failure: R._NOT_FOLLOWED
+    try:
+        res = _run("cycles", numerics={"bounds_update": "lagged"}, law=law)
+    finally:
+        R._StepRun._snap_through = orig
     assert res.status == R.FAILED
     assert "no descent" in res.reason and "or another branch" in res.reason
     assert "a snap-back of the equilibrium path" not in res.reason and "model limit" not in res.reason
     assert np.isfinite(res.data.to_numpy(float)).all()
+    assert _run("cycles", numerics={"bounds_update": "lagged"}, law=law).status == R.LIQUEFIED

@@ -605,7 +605,11 @@ class _StepRun:
                     h *= 0.5
             event, sol, h, q_new = self._event(q_old, sol, t.quantities(sol), h, drive)
             if furthest - sign * q_new["eps_a"] > back_tol:
-                raise self._runs_back(failure, drive, q_start, q_old, q_new, sol, h, sign)
+                stop = self._runs_back(failure, drive, q_start, q_old, q_new, sol, h, sign)
+                end = self._snap_through(stop) if taken > 0 or self.history else _NOT_FOLLOWED
+                if end is _NOT_FOLLOWED:
+                    raise stop
+                return end
             furthest = max(furthest, sign * q_new["eps_a"])
             de = sign * float(sol.deps[0])
             forward = de > 0.0 and float(np.abs(sol.sigma - t.ctx.sigma).max()) <= self.s0 * de
@@ -659,18 +663,19 @@ class _StepRun:
                          f"follow, or another branch")
 
     def _s_ref(self) -> np.ndarray | None:
-        """S_ref of ``steps.DissipationDrive`` [1/kPa]: SNAP_ELASTIC times the compliance of the test's
-        initial state (elastic: the contacts inside their yield surfaces), scaled from its p to the
-        committed one by the contact stiffness law k_n ~ f_n^n_e (stiffer with p: no more compliant
-        than the elastic compliance here); None where it cannot be inverted."""
+        """S_ref of ``steps.DissipationDrive`` [1/kPa]: an estimate of the elastic compliance of the
+        committed state, SNAP_ELASTIC times the compliance of the test's initial state (elastic: the
+        contacts inside their yield surfaces) scaled from its p to the committed one by the contact
+        stiffness law k_n ~ f_n^n_e; None where it cannot be inverted.  Along a snap-back the
+        dissipation is large beside this estimate's error; along a near-elastic stretch the row is
+        near zero either way (there the axial strain drives the step)."""
         t = self.t
         try:
             S = np.linalg.inv(t.D_init)
         except np.linalg.LinAlgError:
             return None
         p = max(abs(t.ctx.mean_stress()), 1.0)
-        scale = SNAP_ELASTIC * (t.p_init / p) ** float(t.mat.params.ne) if p > t.p_init else SNAP_ELASTIC
-        return scale * S if np.all(np.isfinite(S)) else None
+        return SNAP_ELASTIC * (t.p_init / p) ** float(t.mat.params.ne) * S if np.all(np.isfinite(S)) else None
 
     def _snap_through(self, failure: TestFailure) -> str | None:
         """Follow the equilibrium path by its dissipation where the axial strain can no longer drive it.
@@ -697,6 +702,7 @@ class _StepRun:
         stop = float(t.ctx.eps[0])
         leg0 = sign * self.kind.leg_start(t.ctx)
         lowest, n_rows, taken = sign * stop, len(t.rows), 0
+        start = self._snapshot()
         h = SNAP_FIRST * self.h_nom
         while True:
             self._check_budget()
@@ -714,10 +720,13 @@ class _StepRun:
                     if exc.final or cut > num.max_cutbacks:
                         if taken == 0:
                             return _NOT_FOLLOWED
-                        raise self.fail(q_old, f"{exc.reason} after {cut - 1} cut-backs (an increment of "
-                                        f"dissipation of {h:.3g} of p), following the equilibrium path by its "
-                                        f"dissipation from eps_a = {_num(stop, fixed='.5f')}, where no increment "
-                                        f"of axial strain can be solved") from None
+                        self._restore(start)  # the loop's states and rows: the stop is where the strain stopped
+                        went = (f"runs back in axial strain (to eps_a = {_num(sign * lowest, fixed='.5f')}) and "
+                                if lowest < sign * stop else "")
+                        raise self.fail(q_start, f"{failure.reason}; followed by its dissipation, the equilibrium "
+                                        f"path {went}stops at eps_a = {_num(q_old['eps_a'], fixed='.5f')}, p = "
+                                        f"{_num(q_old['p_kPa'], ' kPa')}: {exc.reason} after {cut - 1} cut-backs (an "
+                                        f"increment of dissipation of {h:.3g} of p)") from None
                     h *= 0.5
             if self.adaptive and h > SNAP_FIRST * self.h_min:
                 err = local_error(sol.sigma - t.ctx.sigma, sol.deps, t.D, q_old["p_kPa"])
@@ -759,10 +768,12 @@ class _StepRun:
             if end is not None:
                 return end
             if lowest < leg0:
-                raise self.fail(q_new, f"{failure.reason}; followed by its dissipation, the equilibrium path runs "
+                self._restore(start)
+                raise self.fail(q_start, f"{failure.reason}; followed by its dissipation, the equilibrium path runs "
                                 f"back in axial strain past the start of the leg of loading (to eps_a = "
-                                f"{_num(q_new['eps_a'], fixed='.5f')}): a snap-back of the equilibrium path that "
-                                f"does not come forward again (a model limit of this parameter set)")
+                                f"{_num(q_new['eps_a'], fixed='.5f')} at p = {_num(q_new['p_kPa'], ' kPa')}, q = "
+                                f"{_num(q_new['q_kPa'], ' kPa')}): a snap-back of the equilibrium path that does not "
+                                f"come forward again (a model limit of this parameter set)")
             h = min(h * SNAP_GROWTH, self.h_nom)
 
     def _softening(self) -> bool:
