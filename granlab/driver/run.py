@@ -69,7 +69,6 @@ SNAP_BACK_SCALING = 0.5  # ... where a quarter of the increment runs back by at 
 SNAP_FIRST = 1e-3  # the first increment of dissipation: this fraction of the step's largest increment
 SNAP_GROWTH = 1.5  # after a solved increment of dissipation, the next grows by this factor
 SNAP_ELASTIC = 1.0  # S_ref: this fraction of the elastic compliance at the test's start, scaled to p by n_e
-SNAP_HOLD = 8  # a path that goes forward at once is followed by this many increments of dissipation first
 
 
 def _num(v: float, unit: str = "", fixed: str = ".2f") -> str:
@@ -228,6 +227,8 @@ class _Snapshot:
     n_rose: int
     h: float  # the size of the increment taken from this snapshot
     n_inc: int
+    rows: list | None = None  # the rows and rose snapshots themselves, where a rollback may undo them first
+    snaps: list | None = None
 
 
 class _TestRun:
@@ -334,7 +335,8 @@ class _StepRun:
         self.h_hold, self.hold_left = np.inf, 0  # after a rollback: increments stay below h_hold
         self.s0 = None  # max |d sigma| / |d eps_a| [kPa] of the step's first committed increment
         self.at_failure = None  # the committed state where an increment last failed furthest on (_Snapshot)
-        self.snapped = None  # the at_failure that _snap_through last started from
+        self.first_failure = None  # the committed state of the step's first failure (_Snapshot)
+        self.snap_stop = None  # the stop _snap_through found where it could not pass (TestFailure)
 
     def fail(self, q: dict, reason: str) -> TestFailure:
         """The failure of this step at the state q."""
@@ -350,21 +352,15 @@ class _StepRun:
                 end = self._increment()
             except _Rollback as rb:
                 end = self._collapse(rb.failure)
-                if end is _NOT_FOLLOWED and self._softening():
-                    end = self._snap_through(rb.failure)
                 if end is _NOT_FOLLOWED:
                     if self._further_failure():
-                        self.at_failure = self._snapshot()
+                        self.at_failure = self._snapshot(keep=True)
+                    if self.first_failure is None:
+                        self.first_failure = self.at_failure
                     if self._can_roll_back():
                         self._roll_back(rb)
                         continue
-                    if self.at_failure is self.snapped:  # followed from here once already
-                        raise rb.failure from None
-                    self._restore(self.at_failure)
-                    self.snapped = self.at_failure
-                    end = self._snap_through(rb.failure)
-                    if end is _NOT_FOLLOWED:
-                        raise rb.failure from None
+                    end = self._last_resort(rb.failure)
             if end is not None:
                 return end
 
@@ -608,7 +604,8 @@ class _StepRun:
                 stop = self._runs_back(failure, drive, q_start, q_old, q_new, sol, h, sign)
                 end = self._snap_through(stop) if taken > 0 or self.history else _NOT_FOLLOWED
                 if end is _NOT_FOLLOWED:
-                    raise stop
+                    raise (self.snap_stop if self.snap_stop is not None and model_limit(self.snap_stop.reason)
+                           else stop)
                 return end
             furthest = max(furthest, sign * q_new["eps_a"])
             de = sign * float(sol.deps[0])
@@ -662,6 +659,13 @@ class _StepRun:
         return self.fail(q_old, f"{failure.reason}; {seen}: a snap-back, which a strain-controlled test cannot "
                          f"follow, or another branch")
 
+    def _snap_stop(self, start: _Snapshot, q_start: dict, reason: str) -> str:
+        """Where the dissipation cannot pass: the loop undone (its states and rows: a strain-controlled
+        test stops where its axial strain stopped), the stop kept in ``snap_stop``; _NOT_FOLLOWED."""
+        self._restore(start)
+        self.snap_stop = self.fail(q_start, reason)
+        return _NOT_FOLLOWED
+
     def _s_ref(self) -> np.ndarray | None:
         """S_ref of ``steps.DissipationDrive`` [1/kPa]: an estimate of the elastic compliance of the
         committed state, SNAP_ELASTIC times the compliance of the test's initial state (elastic: the
@@ -680,18 +684,23 @@ class _StepRun:
     def _snap_through(self, failure: TestFailure) -> str | None:
         """Follow the equilibrium path by its dissipation where the axial strain can no longer drive it.
 
-        A step driven by eps_a whose increment cannot be solved after its cut-backs and rollbacks goes on
+        Tried where a step driven by eps_a has spent its cut-backs and rollbacks (``_last_resort``), or
+        where the mean-stress drive of a collapse runs back in eps_a (``_collapse``).  The step goes on
         with increments of dissipation (``steps.DissipationDrive``): from SNAP_FIRST of the step's largest
-        increment, growing by SNAP_GROWTH up to it, halved where they fail.  Where the path runs back in
-        eps_a (a snap-back: past a limit point of the strain the stress falls with the strain turning back,
-        as a strain-controlled test cannot follow quasi-statically) and comes forward again, the increment
-        that passes the strain it stopped at is landed on it, the rows of the loop are left out of the
-        results (their states stay: the path went through them) and the step goes on driven by eps_a from
-        there: the stress drops at that strain, as in a stiff strain-controlled test, with a note.  Where
-        the path goes forward at once, the step goes on driven by eps_a after SNAP_HOLD increments of
-        dissipation (each a solved increment of the path; none is left out).  Where it runs back past
-        the start of the leg of loading, it stops: a snap-back.  Returns _NOT_FOLLOWED where the step
-        has no such drive or its first increment fails (``failure`` stands)."""
+        increment, growing by SNAP_GROWTH up to it, halved where they fail, redone smaller where their
+        local error passes the tolerance.  Where the path runs back in eps_a (a snap-back: past a limit
+        point of the strain the stress falls with the strain turning back, which a strain-controlled
+        test cannot follow quasi-statically) and comes forward again, the increment that passes the
+        strain it stopped at is landed on it, the rows of the loop are left out of the results (their
+        states stay: the path went through them) and the step goes on driven by eps_a from there: the
+        stress drops at that strain, as in a stiff strain-controlled test, with a note.  Returns
+        _NOT_FOLLOWED where the step has no such drive, where its first increment fails or does not run
+        back in eps_a (no snap-back: the drive is not used to push on where the axial strain could
+        not, at a steady state say, whose dissipation does not fix the strain), and, with the loop undone and
+        the stop kept in ``snap_stop``, where an increment of the loop fails, where the path unloads
+        through q = 0, or where it runs back past the start of the leg of loading (a snap-back that
+        does not come forward again, a model limit)."""
+        self.snap_stop = None
         S_ref = self._s_ref()
         drive = self.kind.dissipation_drive(S_ref) if S_ref is not None else None
         if drive is None:
@@ -720,13 +729,13 @@ class _StepRun:
                     if exc.final or cut > num.max_cutbacks:
                         if taken == 0:
                             return _NOT_FOLLOWED
-                        self._restore(start)  # the loop's states and rows: the stop is where the strain stopped
                         went = (f"runs back in axial strain (to eps_a = {_num(sign * lowest, fixed='.5f')}) and "
                                 if lowest < sign * stop else "")
-                        raise self.fail(q_start, f"{failure.reason}; followed by its dissipation, the equilibrium "
-                                        f"path {went}stops at eps_a = {_num(q_old['eps_a'], fixed='.5f')}, p = "
-                                        f"{_num(q_old['p_kPa'], ' kPa')}: {exc.reason} after {cut - 1} cut-backs (an "
-                                        f"increment of dissipation of {h:.3g} of p)") from None
+                        return self._snap_stop(start, q_start, f"{failure.reason}; followed by its dissipation, the "
+                                               f"equilibrium path {went}stops at eps_a = "
+                                               f"{_num(q_old['eps_a'], fixed='.5f')}, p = {_num(q_old['p_kPa'], ' kPa')}: "
+                                               f"{exc.reason} after {cut - 1} cut-backs (an increment of dissipation "
+                                               f"of {h:.3g} of p)")
                     h *= 0.5
             if self.adaptive and h > SNAP_FIRST * self.h_min:
                 err = local_error(sol.sigma - t.ctx.sigma, sol.deps, t.D, q_old["p_kPa"])
@@ -735,7 +744,9 @@ class _StepRun:
                     h *= max(MIN_SHRINK, SAFETY * (num.error_tol / err) ** 0.5)
                     continue
             q_new = t.quantities(sol)
-            ran_back = lowest < sign * stop
+            if taken == 0 and sign * (q_new["eps_a"] - stop) >= 0.0:
+                return _NOT_FOLLOWED  # no snap-back: the path does not run back in eps_a here
+            ran_back = lowest < sign * stop or sign * q_new["eps_a"] < sign * stop
             passes = sign * q_new["eps_a"] > sign * stop
             event = None
             if passes and ran_back:
@@ -747,44 +758,61 @@ class _StepRun:
             t.stats["snap_increments"] = t.stats.get("snap_increments", 0) + 1
             lowest = min(lowest, sign * q_new["eps_a"])
             if q_new["p_kPa"] < num.liquefaction_p_kPa:
+                t.notes.append(
+                    f"step {self.si + 1}: at eps_a = {_num(stop, fixed='.5f')} (q = {_num(q_start['q_kPa'], ' kPa')}, "
+                    f"p = {_num(q_start['p_kPa'], ' kPa')}) the equilibrium path snaps back: followed by its "
+                    f"dissipation, eps_a runs back to {_num(sign * lowest, fixed='.6f')} while p falls to "
+                    f"liquefaction (the last {taken} rows; a strain-controlled test collapses at that strain)")
                 return self._liquefied(q_new)
-            if passes and (ran_back or taken >= SNAP_HOLD):
-                if ran_back:
-                    del t.rows[n_rows:-1]  # the loop's rows: a strain-controlled test passes them by
-                    self.history.clear()  # no rollback into the loop
-                    self.at_failure = None
-                    t.stats["snap_throughs"] = t.stats.get("snap_throughs", 0) + 1
-                    t.notes.append(
-                        f"step {self.si + 1}: at eps_a = {_num(stop, fixed='.5f')} (q = {_num(q_start['q_kPa'], ' kPa')}, "
-                        f"p = {_num(q_start['p_kPa'], ' kPa')}) the equilibrium path snaps back: followed by its "
-                        f"dissipation, eps_a runs back to {_num(sign * lowest, fixed='.5f')} and comes forward again "
-                        f"at q = {_num(q_new['q_kPa'], ' kPa')}, p = {_num(q_new['p_kPa'], ' kPa')}; the rows "
-                        f"drop there, at constant strain, as in a strain-controlled test (the {taken} increments "
-                        f"of the loop are left out)")
+            if passes:
+                del t.rows[n_rows:-1]  # the loop's rows: a strain-controlled test passes them by
+                self.history.clear()  # no rollback into the loop
+                t.stats["snap_throughs"] = t.stats.get("snap_throughs", 0) + 1
+                t.notes.append(
+                    f"step {self.si + 1}: at eps_a = {_num(stop, fixed='.5f')} (q = {_num(q_start['q_kPa'], ' kPa')}, "
+                    f"p = {_num(q_start['p_kPa'], ' kPa')}) the equilibrium path snaps back: followed by its "
+                    f"dissipation, eps_a runs back to {_num(sign * lowest, fixed='.5f')} and comes forward again "
+                    f"at q = {_num(q_new['q_kPa'], ' kPa')}, p = {_num(q_new['p_kPa'], ' kPa')}; the rows "
+                    f"drop there, at constant strain, as in a strain-controlled test (the {taken} increments "
+                    f"of the loop are left out)")
                 self.h = self.h_nom * ADAPTIVE_FIRST_FRACTION if self.adaptive else self.h_nom
                 self.prev = None
                 return self._after(event, q_new)
             end = self._after(event, q_new)
             if end is not None:
                 return end
+            if not self.kind.cyclic and sign * q_new["q_kPa"] <= 0.0:  # a cycle's leg may start across q = 0
+                return self._snap_stop(start, q_start, f"{failure.reason}; followed by its dissipation, the "
+                                       f"equilibrium path unloads through q = 0 (at eps_a = "
+                                       f"{_num(q_new['eps_a'], fixed='.5f')}) without coming forward")
             if lowest < leg0:
-                self._restore(start)
-                raise self.fail(q_start, f"{failure.reason}; followed by its dissipation, the equilibrium path runs "
-                                f"back in axial strain past the start of the leg of loading (to eps_a = "
-                                f"{_num(q_new['eps_a'], fixed='.5f')} at p = {_num(q_new['p_kPa'], ' kPa')}, q = "
-                                f"{_num(q_new['q_kPa'], ' kPa')}): a snap-back of the equilibrium path that does not "
-                                f"come forward again (a model limit of this parameter set)")
+                return self._snap_stop(start, q_start, f"{failure.reason}; followed by its dissipation, the "
+                                       f"equilibrium path runs back in axial strain past the start of the leg of "
+                                       f"loading (to eps_a = {_num(q_new['eps_a'], fixed='.5f')} at p = "
+                                       f"{_num(q_new['p_kPa'], ' kPa')}, q = {_num(q_new['q_kPa'], ' kPa')}): a "
+                                       f"snap-back of the equilibrium path that does not come forward again (a model "
+                                       f"limit of this parameter set)")
             h = min(h * SNAP_GROWTH, self.h_nom)
 
-    def _softening(self) -> bool:
-        """Whether the last committed increment lowered the deviatoric stress in the loading direction
-        (sign q falls while eps_a moves on): a descending branch, where a snap-back may follow."""
-        if not self.history:
-            return False
-        ctx, before = self.t.ctx, self.history[-1].ctx
-        sign = self.kind.axial_sign(ctx)
-        dq = (float(ctx.sigma[0] - ctx.sigma[2]) - float(before["sigma"][0] - before["sigma"][2]))
-        return sign * dq < 0.0 and sign * float(ctx.eps[0] - before["eps"][0]) > 0.0
+    def _last_resort(self, failure: TestFailure) -> str | None:
+        """Where the rollbacks are spent: the step followed by its dissipation (``_snap_through``) from
+        the committed state of its furthest failure in balance, else from that of its first failure
+        (which the rollbacks may have left behind on another stretch of the path); raises the stop
+        the dissipation found (a snap-back that does not come forward, a model limit, before any
+        other), else ``failure``."""
+        stops = []
+        candidates = [self.at_failure] + ([self.first_failure] if self.first_failure is not self.at_failure else [])
+        for snap in (c for c in candidates if c is not None):
+            self._restore(snap)
+            end = self._snap_through(failure)
+            if end is not _NOT_FOLLOWED:
+                self.at_failure = self.first_failure = None
+                self.rollbacks = self.streak = 0
+                return end
+            if self.snap_stop is not None:
+                stops.append(self.snap_stop)
+        limits = [f for f in stops if model_limit(f.reason)]
+        raise (limits or stops or [failure])[0]
 
     def _further_failure(self) -> bool:
         """Whether an increment that failed from the committed state is the step's first failure, or
@@ -798,16 +826,20 @@ class _StepRun:
         further = sign * (float(t.ctx.eps[0]) - float(self.at_failure.ctx["eps"][0])) > 0.0
         return further and (not t.rows or t.rows[-1]["residual"] <= t.num.equilibrium_tol)
 
-    def _snapshot(self, h: float = 0.0) -> _Snapshot:
-        """The committed state, to return to (h: the size of the increment taken from it)."""
+    def _snapshot(self, h: float = 0.0, keep: bool = False) -> _Snapshot:
+        """The committed state, to return to (h: the size of the increment taken from it; keep: with
+        its rows, for a return after rollbacks have undone some of them)."""
         t = self.t
-        return _Snapshot(t.state, t.D, t.ctx.saved(), len(t.rows), len(t.snaps), t.n_rose, h, self.n_inc)
+        return _Snapshot(t.state, t.D, t.ctx.saved(), len(t.rows), len(t.snaps), t.n_rose, h, self.n_inc,
+                         list(t.rows) if keep else None, list(t.snaps) if keep else None)
 
     def _restore(self, snap: _Snapshot) -> None:
         """Return to the committed state ``snap``, its rows and counters."""
         t = self.t
         t.state, t.D, self.n_inc = snap.state, snap.D, snap.n_inc
         t.ctx.restore(snap.ctx)
+        if snap.rows is not None:
+            t.rows[:], t.snaps[:] = snap.rows, snap.snaps
         del t.rows[snap.n_rows:]
         del t.snaps[snap.n_snaps:]
         t.n_rose = snap.n_rose
