@@ -132,3 +132,24 @@ def test_a_snap_back_followed_by_the_axial_strain_alone_stops_as_before():
         R._StepRun._snap_through = orig
     assert res.status == "failed"
     assert "stopped at eps_a = 0.03" in res.reason and "material point" in res.reason
+
+
+@pytest.mark.slow
+def test_a_loop_that_cannot_pass_stops_where_the_strain_stopped():
+    """The same set under m_kr_over_fn without the memory: followed by the dissipation, the path
+    runs back to eps_a = 1.6 %, comes forward and fails at 2.1 %, short of the stopping strain.
+    The step stops typed and located at the strain where the axial drive stopped, the loop undone:
+    the last row is the state the reason names, and the rows never run back in eps_a."""
+    par = {**DENSE, "h": 3309.683331603826, "hardening_memory": "none"}
+    cfg = C.config_from_dict({"sand": {"name": "karlsruhe-29", "source": "robustness sweep", "parameters": par},
+                              "tests": [{"name": "dense", "initial": {"p_kPa": 400.0, "e0": E0},
+                                         "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]})
+    res = run_test(cfg, cfg.tests[0])
+    assert res.status == "failed"
+    assert "followed by its dissipation, the equilibrium path runs back in axial strain" in res.reason
+    assert not R.model_limit(res.reason)
+    last = res.rows[-1]
+    eps_text = res.reason.split("stopped at eps_a = ")[1].split(",")[0]
+    q_text = res.reason.split(" q = ")[1].split(" kPa")[0]
+    assert abs(float(eps_text) - last["eps_a"]) <= 0.51e-5 and abs(float(q_text) - last["q_kPa"]) <= 0.0051
+    assert np.all(np.diff(res.column("eps_a")) > -1e-12)

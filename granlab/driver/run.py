@@ -800,6 +800,7 @@ class _StepRun:
         (which the rollbacks may have left behind on another stretch of the path); raises the stop
         the dissipation found (a snap-back that does not come forward, a model limit, before any
         other), else ``failure``."""
+        here = self._snapshot(keep=True)  # where the rollbacks left the step: ``failure``'s state
         stops = []
         candidates = [self.at_failure] + ([self.first_failure] if self.first_failure is not self.at_failure else [])
         for snap in (c for c in candidates if c is not None):
@@ -810,9 +811,11 @@ class _StepRun:
                 self.rollbacks = self.streak = 0
                 return end
             if self.snap_stop is not None:
-                stops.append(self.snap_stop)
-        limits = [f for f in stops if model_limit(f.reason)]
-        raise (limits or stops or [failure])[0]
+                stops.append((self.snap_stop, snap))
+        limits = [fs for fs in stops if model_limit(fs[0].reason)]
+        stop, at = (limits or stops or [(failure, here)])[0]
+        self._restore(at)  # the rows end at the state the stop names
+        raise stop
 
     def _further_failure(self) -> bool:
         """Whether an increment that failed from the committed state is the step's first failure, or
