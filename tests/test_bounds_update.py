@@ -230,22 +230,3 @@ def test_auto_reruns_the_lag_oscillation_implicit():
     assert auto.meta["bounds_update"] == "implicit"
     assert "used its budget of 5000 increments" in auto.notes[0] and "rerun whole" in auto.notes[0]
     assert auto.run_time_s > imp.run_time_s
-
-
-@pytest.mark.slow
-def test_auto_keeps_the_lagged_stop_where_the_rerun_stops_too():
-    """Undrained compression of the same set folds at eps_a = 0.02 % lagged (test_fold.py); rerun
-    implicit it stops too (further on): the lagged stop stands, its hint to try the implicit ratios
-    replaced by what the rerun gave, and a note gives the rerun's stop."""
-    cfg = C.config_from_dict({
-        "sand": {"name": "karlsruhe-20", "source": "robustness sweep", "parameters": KARLSRUHE_20},
-        "tests": [{"name": "u", "initial": {"p_kPa": 200.0, "e0": 0.7367349706157775},
-                   "steps": [{"kind": "triaxial", "drainage": "undrained",
-                              "until": {"eps_a": 0.15, "liquefaction": True}}]}]})
-    res = run_test(cfg, cfg.tests[0])
-    assert res.status == "failed"
-    assert "stopped at eps_a = 0.000" in res.reason and "a fold of the contacts' equilibrium" in res.reason
-    assert "implicit may avoid it" not in res.reason and "with them implicit the rerun stopped too" in res.reason
-    assert len(res.notes) == 1 and res.notes[0].startswith("rerun whole with the ratios implicit")
-    assert "stopped at eps_a = " in res.notes[0]
-    assert "bounds_update" not in res.meta

@@ -80,7 +80,10 @@ def test_an_undrained_fold_stops_located_and_named():
     """Undrained compression of that set at 200 kPa (e0 = 0.97 e_c) reaches its undrained peak
     at eps_a = 0.02 % with four contacts past their bound, where no pattern of loading and
     unloading contacts solves the rate problem (docs/robustness.md): the run stops there, typed
-    and located, its rows finite, and the reason names the fold."""
+    and located, its rows finite, and the reason names the fold.  Under the default
+    ``bounds_update: auto`` the test is rerun with the implicit ratios, which stop too (further
+    on): the lagged stop stands, its hint to try the implicit ratios replaced by what the rerun
+    gave, and a note gives the rerun's stop."""
     cfg = C.config_from_dict({
         "sand": {"name": "karlsruhe-20", "source": "robustness sweep", "parameters": KARLSRUHE_20},
         "tests": [{"name": "u", "initial": {"p_kPa": 200.0, "e0": 0.7367349706157775},
@@ -91,3 +94,6 @@ def test_an_undrained_fold_stops_located_and_named():
     assert "stopped at eps_a = 0.000" in res.reason
     assert "past their bound" in res.reason and "a fold of the contacts' equilibrium" in res.reason
     assert np.all(np.isfinite(res.data.drop(columns=["b"], errors="ignore").to_numpy(float)))
+    assert "implicit may avoid it" not in res.reason and "with them implicit the rerun stopped too" in res.reason
+    assert len(res.notes) == 1 and res.notes[0].startswith("rerun whole with the ratios implicit")
+    assert "stopped at eps_a = " in res.notes[0] and "bounds_update" not in res.meta

@@ -142,6 +142,7 @@ def test_a_loop_that_cannot_pass_stops_where_the_strain_stopped():
     the last row is the state the reason names, and the rows never run back in eps_a."""
     par = {**DENSE, "h": 3309.683331603826, "hardening_memory": "none"}
     cfg = C.config_from_dict({"sand": {"name": "karlsruhe-29", "source": "robustness sweep", "parameters": par},
+                              "numerics": {"bounds_update": "lagged"},  # the default's rerun stops alike
                               "tests": [{"name": "dense", "initial": {"p_kPa": 400.0, "e0": E0},
                                          "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]})
     res = run_test(cfg, cfg.tests[0])

@@ -583,22 +583,14 @@ class _StepRun:
         while True:
             self._check_budget()
             q_old = self.q_prev if self.q_prev is not None else t.quantities()
-            cut = 0
-            while True:
-                try:
-                    sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, drive.restriction(t.ctx, h), t.D,
-                                                 tol=num.control_tol))
-                    break
-                except ControlFailure as exc:
-                    cut += 1
-                    t.stats["cutbacks"] += 1
-                    if exc.final or cut > num.max_cutbacks:
-                        if taken == 0:
-                            return _NOT_FOLLOWED
-                        raise self.fail(q_old, f"{exc.reason} after {cut - 1} cut-backs (an increment of p of "
-                                        f"{h:.3g} kPa), following a collapse at constant strain from "
-                                        f"p = {_num(q_start['p_kPa'], ' kPa')} by the mean effective stress") from None
-                    h *= 0.5
+            sol, h, failed = self._drive_increment(drive, h)
+            if failed is not None:
+                if taken == 0:
+                    return _NOT_FOLLOWED
+                exc, cut = failed
+                raise self.fail(q_old, f"{exc.reason} after {cut - 1} cut-backs (an increment of p of "
+                                f"{h:.3g} kPa), following a collapse at constant strain from "
+                                f"p = {_num(q_start['p_kPa'], ' kPa')} by the mean effective stress")
             event, sol, h, q_new = self._event(q_old, sol, t.quantities(sol), h, drive)
             if furthest - sign * q_new["eps_a"] > back_tol:
                 stop = self._runs_back(failure, drive, q_start, q_old, q_new, sol, h, sign)
@@ -628,6 +620,23 @@ class _StepRun:
                 self.prev = None
                 return None
             h = min(h * COLLAPSE_GROWTH, COLLAPSE_MAX * q_new["p_kPa"])
+
+    def _drive_increment(self, drive, h: float):
+        """The increment of ``drive`` (``steps.MeanStressDrive``, ``steps.DissipationDrive``) of size h from
+        the committed state, halved where it fails: (solution, size, None), or (None, size, (the failure,
+        cut-backs)) after numerics.max_cutbacks halvings or a failure no smaller increment avoids."""
+        t = self.t
+        cut = 0
+        while True:
+            try:
+                return _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, drive.restriction(t.ctx, h), t.D,
+                                              tol=t.num.control_tol)), h, None
+            except ControlFailure as exc:
+                cut += 1
+                t.stats["cutbacks"] += 1
+                if exc.final or cut > t.num.max_cutbacks:
+                    return None, h, (exc, cut)
+                h *= 0.5
 
     def _runs_back(self, failure: TestFailure, drive, q_start: dict, q_old: dict, q_new: dict, sol: _Solution,
                    h: float, sign: float) -> TestFailure:
@@ -717,26 +726,18 @@ class _StepRun:
             self._check_budget()
             q_old = self.q_prev if self.q_prev is not None else t.quantities()
             drive.S_ref = self._s_ref()
-            cut = 0
-            while True:
-                try:
-                    sol = _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, drive.restriction(t.ctx, h), t.D,
-                                                 tol=num.control_tol))
-                    break
-                except ControlFailure as exc:
-                    cut += 1
-                    t.stats["cutbacks"] += 1
-                    if exc.final or cut > num.max_cutbacks:
-                        if taken == 0:
-                            return _NOT_FOLLOWED
-                        went = (f"runs back in axial strain (to eps_a = {_num(sign * lowest, fixed='.5f')}) and "
-                                if lowest < sign * stop else "")
-                        return self._snap_stop(start, q_start, f"{failure.reason}; followed by its dissipation, the "
-                                               f"equilibrium path {went}stops at eps_a = "
-                                               f"{_num(q_old['eps_a'], fixed='.5f')}, p = {_num(q_old['p_kPa'], ' kPa')}: "
-                                               f"{exc.reason} after {cut - 1} cut-backs (an increment of dissipation "
-                                               f"of {h:.3g} of p)")
-                    h *= 0.5
+            sol, h, failed = self._drive_increment(drive, h)
+            if failed is not None:
+                if taken == 0:
+                    return _NOT_FOLLOWED
+                exc, cut = failed
+                went = (f"runs back in axial strain (to eps_a = {_num(sign * lowest, fixed='.5f')}) and "
+                        if lowest < sign * stop else "")
+                return self._snap_stop(start, q_start, f"{failure.reason}; followed by its dissipation, the "
+                                       f"equilibrium path {went}stops at eps_a = "
+                                       f"{_num(q_old['eps_a'], fixed='.5f')}, p = {_num(q_old['p_kPa'], ' kPa')}: "
+                                       f"{exc.reason} after {cut - 1} cut-backs (an increment of dissipation "
+                                       f"of {h:.3g} of p)")
             if self.adaptive and h > SNAP_FIRST * self.h_min:
                 err = local_error(sol.sigma - t.ctx.sigma, sol.deps, t.D, q_old["p_kPa"])
                 if err > num.error_tol:
