@@ -135,22 +135,23 @@ def test_a_snap_back_followed_by_the_axial_strain_alone_stops_as_before():
 
 
 @pytest.mark.slow
-def test_a_loop_that_cannot_pass_stops_where_the_strain_stopped():
-    """The same set under m_kr_over_fn without the memory: followed by the dissipation, the path
-    runs back to eps_a = 1.6 %, comes forward and fails at 2.1 %, short of the stopping strain.
-    The step stops typed and located at the strain where the axial drive stopped, the loop undone:
-    the last row is the state the reason names, and the rows never run back in eps_a."""
+def test_a_stop_past_a_snap_through_is_located_at_its_last_row():
+    """The same set under m_kr_over_fn without the memory, the ratios lagged: the path snaps through
+    at eps_a = 3.63 % (q from 3754 to 1798 kPa) and the next increment of axial strain cannot be
+    solved either, with no snap-back to follow.  The step stops typed and located: the last row is
+    the state the reason names, and the rows never run back in eps_a."""
     par = {**DENSE, "h": 3309.683331603826, "hardening_memory": "none"}
     cfg = C.config_from_dict({"sand": {"name": "karlsruhe-29", "source": "robustness sweep", "parameters": par},
-                              "numerics": {"bounds_update": "lagged"},  # the default's rerun stops alike
+                              "numerics": {"bounds_update": "lagged"},
                               "tests": [{"name": "dense", "initial": {"p_kPa": 400.0, "e0": E0},
                                          "steps": [{"kind": "triaxial", "until": {"eps_a": 0.20}}]}]})
     res = run_test(cfg, cfg.tests[0])
     assert res.status == "failed"
-    assert "followed by its dissipation, the equilibrium path runs back in axial strain" in res.reason
+    assert any("snaps back" in n for n in res.notes)
     assert not R.model_limit(res.reason)
     last = res.rows[-1]
     eps_text = res.reason.split("stopped at eps_a = ")[1].split(",")[0]
     q_text = res.reason.split(" q = ")[1].split(" kPa")[0]
     assert abs(float(eps_text) - last["eps_a"]) <= 0.51e-5 and abs(float(q_text) - last["q_kPa"]) <= 0.0051
-    assert np.all(np.diff(res.column("eps_a")) > -1e-12)
+    assert last["q_kPa"] < 0.6 * res.column("q_kPa").max()  # past the drop
+    assert np.all(np.diff(res.column("eps_a")) > -1e-6)

@@ -720,13 +720,21 @@ class _StepRun:
         stop = float(t.ctx.eps[0])
         leg0 = sign * self.kind.leg_start(t.ctx)
         lowest, n_rows, taken = sign * stop, len(t.rows), 0
+        forward = 0.0  # the axial strain of the loop's last increment, where it came forward
         start = self._snapshot()
         h = SNAP_FIRST * self.h_nom
         while True:
             self._check_budget()
             q_old = self.q_prev if self.q_prev is not None else t.quantities()
             drive.S_ref = self._s_ref()
-            sol, h, failed = self._drive_increment(drive, h)
+            used, failed = self.kind, True
+            rem = sign * (stop - float(t.ctx.eps[0]))  # the axial strain left to the stopping strain
+            if forward > 0.0:  # the loop comes forward again: the axial strain may drive it there, to stop at most
+                sol, h_used, failed = self._drive_increment(self.kind, min(forward, rem) if rem > 0.0 else forward)
+            if failed is not None:
+                used = drive
+                sol, h, failed = self._drive_increment(drive, h)
+                h_used = h
             if failed is not None:
                 if taken == 0:
                     return _NOT_FOLLOWED
@@ -738,7 +746,7 @@ class _StepRun:
                                        f"{_num(q_old['eps_a'], fixed='.5f')}, p = {_num(q_old['p_kPa'], ' kPa')}: "
                                        f"{exc.reason} after {cut - 1} cut-backs (an increment of dissipation "
                                        f"of {h:.3g} of p)")
-            if self.adaptive and h > SNAP_FIRST * self.h_min:
+            if used is drive and self.adaptive and h > SNAP_FIRST * self.h_min:
                 err = local_error(sol.sigma - t.ctx.sigma, sol.deps, t.D, q_old["p_kPa"])
                 if err > num.error_tol:
                     t.stats["rejected"] += 1
@@ -748,13 +756,18 @@ class _StepRun:
             if taken == 0 and sign * (q_new["eps_a"] - stop) >= 0.0:
                 return _NOT_FOLLOWED  # no snap-back: the path does not run back in eps_a here
             ran_back = lowest < sign * stop or sign * q_new["eps_a"] < sign * stop
-            passes = sign * q_new["eps_a"] > sign * stop
+            passes = sign * q_new["eps_a"] > sign * stop - (LANDING_TOL * max(abs(stop), 1.0) if used is self.kind else 0.0)
             event = None
-            if passes and ran_back:
-                sol, h, q_new = self._land(("snap", "eps_a", stop), q_old, sol, q_new, h, drive)
+            if passes and ran_back and used is not self.kind:
+                sol, h_used, q_new = self._land(("snap", "eps_a", stop), q_old, sol, q_new, h_used, used)
             else:
-                event, sol, h, q_new = self._event(q_old, sol, q_new, h, drive)
-            self._commit(sol, h, q_new)
+                event, sol, h_used, q_new = self._event(q_old, sol, q_new, h_used, used)
+            self._commit(sol, h_used, q_new)
+            de = sign * float(sol.deps[0])
+            if used is self.kind:
+                forward = min(h_used * SNAP_GROWTH, self.h_nom)
+            elif de > 0.0:
+                forward = de
             taken += 1
             t.stats["snap_increments"] = t.stats.get("snap_increments", 0) + 1
             lowest = min(lowest, sign * q_new["eps_a"])
