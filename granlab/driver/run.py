@@ -291,6 +291,7 @@ class _TestRun:
             try:
                 _, _, self.D, _ = self.mat.update(self.state, np.zeros(6))
                 self.D_init, self.p_init = self.D.copy(), max(abs(float(np.mean(self.ctx.sigma[:3]))), 1.0)
+                self.S_init = None  # its inverse, where a step is followed by its dissipation (_StepRun._s_ref)
             except (IncrementFailure, MaterialError) as exc:
                 raise TestFailure(0, test.steps[0].kind, self.quantities(),
                                   f"the material cannot be evaluated at the initial state: {exc}") from None
@@ -683,12 +684,16 @@ class _StepRun:
         dissipation is large beside this estimate's error; along a near-elastic stretch the row is
         near zero either way (there the axial strain drives the step)."""
         t = self.t
-        try:
-            S = np.linalg.inv(t.D_init)
-        except np.linalg.LinAlgError:
+        if t.S_init is None:  # the initial compliance, once per test
+            try:
+                S = np.linalg.inv(t.D_init)
+            except np.linalg.LinAlgError:
+                S = np.full((6, 6), np.nan)
+            t.S_init = S
+        if not np.all(np.isfinite(t.S_init)):
             return None
         p = max(abs(t.ctx.mean_stress()), 1.0)
-        return SNAP_ELASTIC * (t.p_init / p) ** float(t.mat.params.ne) * S if np.all(np.isfinite(S)) else None
+        return SNAP_ELASTIC * (t.p_init / p) ** float(t.mat.params.ne) * t.S_init
 
     def _snap_through(self, failure: TestFailure) -> str | None:
         """Follow the equilibrium path by its dissipation where the axial strain can no longer drive it.
