@@ -26,6 +26,7 @@ from .. import config as C
 from ..micromech import IncrementFailure, Material, MaterialError, Numerics
 from ..micromech.voigt import eps_q_invariant, q_invariant
 from .control import ControlFailure, ControlInfo, solve_mixed
+from .controllability import stress_response, uncovered
 from .steps import Context, StepKind, is_undrained, kind_of
 from .targets import Targets
 from ..errors import SimulationFailure
@@ -352,18 +353,45 @@ class _StepRun:
             try:
                 end = self._increment()
             except _Rollback as rb:
-                end = self._collapse(rb.failure)
-                if end is _NOT_FOLLOWED:
-                    if self._further_failure():
-                        self.at_failure = self._snapshot(keep=True)
-                    if self.first_failure is None:
-                        self.first_failure = self.at_failure
-                    if self._can_roll_back():
-                        self._roll_back(rb)
-                        continue
-                    end = self._last_resort(rb.failure)
+                try:
+                    end = self._collapse(rb.failure)
+                    if end is _NOT_FOLLOWED:
+                        if self._further_failure():
+                            self.at_failure = self._snapshot(keep=True)
+                        if self.first_failure is None:
+                            self.first_failure = self.at_failure
+                        if self._can_roll_back():
+                            self._roll_back(rb)
+                            continue
+                        end = self._last_resort(rb.failure)
+                except TestFailure as stop:
+                    raise self._uncontrollable(stop) from None
             if end is not None:
                 return end
+
+    def _uncontrollable(self, stop: TestFailure) -> TestFailure:
+        """A solver's stop of the step at its committed state, where no increment of stress the test
+        allows gives an increment of strain in the step's driven direction (``controllability.uncovered``):
+        the stop with that proof added, a model limit; else the stop as it is."""
+        if model_limit(stop.reason) or not any(k in stop.reason for k in _SOLVER_STOPS):
+            return stop
+        t = self.t
+        t.stats["controllability_checks"] = t.stats.get("controllability_checks", 0) + 1
+        try:
+            found = uncovered(stress_response(t.mat, t.state, t.ctx.sigma, t.D, t.num.control_tol),
+                              self.kind.restriction(t.ctx, PROBE_INCREMENT * self.h_nom), t.ctx.mean_stress())
+        except (MaterialError, ArithmeticError, np.linalg.LinAlgError):
+            found = None
+        if found is None:
+            return stop
+        want, start, width = found
+        start = (start + 180.0) % 360.0 - 180.0
+        rows = self.kind.driven_strains
+        return self.fail(stop.q, f"{stop.reason}; {NO_CONTINUATION}: no increment of stress the test allows "
+                         f"gives the increment of ({rows}) it drives (at {want:.0f} deg in their plane; the "
+                         f"material's stress-controlled increments give only {start:.0f} to {start + width:.0f} "
+                         f"deg), however small: a loss of control under strain (a model limit of this "
+                         f"parameter set, static liquefaction where the test is undrained)")
 
     def _check_budget(self) -> None:
         num, ctx = self.t.num, self.t.ctx
@@ -913,7 +941,10 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
 
 
 # the stops a parameter set itself causes, not the solver (``model_limit``)
-MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a snap-back of the equilibrium path")
+NO_CONTINUATION = "the path has no quasi-static continuation"  # _StepRun._uncontrollable
+PROBE_INCREMENT = 1e-3  # the increment whose driven direction _uncontrollable checks: this fraction of the step's largest
+MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a snap-back of the equilibrium path",
+                NO_CONTINUATION)
 # the solver's stops that the implicit ratios may avoid (``rerun_implicit``)
 _IMPLICIT_HINT = "numerics.bounds_update: implicit may avoid it"  # homogenize.fold_note, lagged
 _SOLVER_STOPS = ("material point:", "used its budget of", "the local error stays at")

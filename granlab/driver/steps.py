@@ -100,6 +100,13 @@ class StepKind:
         self._matrices(self.M, self.N)
         self.stress_rows = np.any(self.M != 0, axis=1)
 
+    @property
+    def driven_strains(self) -> str:
+        """The names of the strains the step's strain rows drive, for a reason: "eps_a, eps_v"."""
+        names = {(1.0, 0.0, 0.0): "eps_a", (1.0, 1.0, 1.0): "eps_v", (0.0, 1.0, 0.0): "eps_2", (0.0, 0.0, 1.0): "eps_3"}
+        return ", ".join(names.get(tuple(float(v) for v in self.N[i, :3]), f"row {i + 1}")
+                         for i in range(6) if not self.stress_rows[i])
+
     # -------------------------------------------------------------- sizes
     def nominal_increment(self) -> float:
         """The largest increment (the fixed one with step_control: fixed)."""
