@@ -29,7 +29,8 @@ from .control import ControlFailure, Restriction, solve_mixed
 PROBE_ANGLES = 72  # the stress increments probed first, evenly around the plane of allowed ones
 PROBE_STEP_DEG = 4.0  # consecutive images farther apart than this are bisected ...
 PROBE_BISECTIONS = 12  # ... this many times at the most (else nothing is proven)
-PROBE_SIZES = (1e-3, 1e-4)  # the size of a probed increment of stress, relative to p: both must agree
+PROBE_SIZES = (1e-3, 3e-4, 1e-4, 3e-5)  # the sizes of a probed increment of stress, relative to p ...
+PROBE_AGREE = 2  # ... of which this many at least give a closed curve, and every one that does agrees
 PROBE_NUDGE = 1e-3  # [rad]
 PROBE_MARGIN_DEG = 2.0  # the driven direction lies this far from every image at the least
 
@@ -124,9 +125,9 @@ def stress_response(material, state, sigma: np.ndarray, D: np.ndarray, tol: floa
 def uncovered(response, r: Restriction, p_kPa: float):
     """Where no increment of stress the restriction r allows gives its driven strain direction:
     (driven direction, covered arc start, covered arc width) in degrees of the plane of the two
-    driven strains, else None (covered, or not proven: a restriction of another form, a probe that
-    fails, a curve that cannot be resolved, one of the two probe sizes covering it, a margin too
-    thin).  response: d sigma [kPa] -> d eps, the material's stress-controlled increment
+    driven strains, else None (covered, or not proven: a restriction of another form, fewer than
+    PROBE_AGREE of the PROBE_SIZES giving a closed curve (a probe that fails, a curve that cannot be
+    resolved), one of them covering it, a margin too thin).  response: d sigma [kPa] -> d eps, the material's stress-controlled increment
     (``stress_response``), raising ControlFailure where it cannot be solved; p_kPa scales the probes."""
     plane = _plane(r)
     if plane is None:
@@ -140,9 +141,9 @@ def uncovered(response, r: Restriction, p_kPa: float):
         try:
             ph = _curve(response, basis, rows, size * max(abs(p_kPa), 1.0))
         except ControlFailure:
-            return None
+            continue  # the probes of this size cannot all be solved: no curve
         if ph is None:
-            return None
+            continue
         arc = _covered_arc(ph)
         if arc is None:
             return None
@@ -151,4 +152,6 @@ def uncovered(response, r: Restriction, p_kPa: float):
         if offset <= width + PROBE_MARGIN_DEG or offset >= 360.0 - PROBE_MARGIN_DEG:
             return None
         found.append((start, width))
+    if len(found) < PROBE_AGREE:
+        return None
     return want, found[-1][0], found[-1][1]

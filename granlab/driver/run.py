@@ -944,7 +944,7 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
 NO_CONTINUATION = "the path has no quasi-static continuation"  # _StepRun._uncontrollable
 PROBE_INCREMENT = 1e-3  # the increment whose driven direction _uncontrollable checks: this fraction of the step's largest
 MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a snap-back of the equilibrium path",
-                NO_CONTINUATION)
+                NO_CONTINUATION, "the sample has no voids left")
 # the solver's stops that the implicit ratios may avoid (``rerun_implicit``)
 _IMPLICIT_HINT = "numerics.bounds_update: implicit may avoid it"  # homogenize.fold_note, lagged
 _SOLVER_STOPS = ("material point:", "used its budget of", "the local error stays at")
@@ -952,8 +952,9 @@ _SOLVER_STOPS = ("material point:", "used its budget of", "the local error stays
 
 def model_limit(reason: str) -> bool:
     """A stop the model itself causes (a contact past the limit point of its force-slip law, the
-    coordination number at zero, an undrained collapse whose equilibrium path runs back in axial
-    strain, shown continuous: ``_StepRun._runs_back``), not the solver.  A fold of the contacts'
+    coordination number or the void ratio at zero, an undrained collapse whose equilibrium path runs
+    back in axial strain, shown continuous: ``_StepRun._runs_back``, a path with no quasi-static
+    continuation: ``_StepRun._uncontrollable``), not the solver.  A fold of the contacts'
     equilibrium counts as the solver's: with the ratios alpha^b, alpha^d lagged it is partly the
     formulation's (docs/robustness.md)."""
     return any(k in reason for k in MODEL_LIMITS)

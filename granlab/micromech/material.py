@@ -162,7 +162,7 @@ class Material:
     def _check_e(self, e: float) -> None:
         co = self.params.coordination
         if not e > 0:
-            raise MaterialError(f"void ratio e = {e:.4g} must be > 0")
+            raise MaterialError(f"void ratio e = {e:.4g} must be > 0: the sample has no voids left")
         n_c = fab.coordination_number(e, co.c0, co.c1)
         if n_c <= 0:
             raise MaterialError(
@@ -261,6 +261,8 @@ class Material:
         """(alpha^b, alpha^d) at the end of the solved increment ``out``."""
         dsig, deps = out[0], out[6]
         e_end = e - (1.0 + e) * float(deps[0] + deps[1] + deps[2])
+        if not e_end > 0.0:  # as _advance checks it, before the ratios are evaluated there
+            raise IncrementFailure(f"void ratio e = {e_end:.4g} must be > 0: the sample has no voids left", out[5])
         sg, ds = state.sigma, dsig
         ab, ad = self.bounds(e_end, float(sg[0] + ds[0] + sg[1] + ds[1] + sg[2] + ds[2]) / 3.0 / KPA)
         return float(ab), float(ad)
