@@ -17,7 +17,7 @@ the sand's.  Writes OUT/elastic_fit.md and OUT/elastic_fit.csv (the measured and
 unloading curves at the optimum) and prints the table.
 
     python experiments/karlsruhe_elastic.py configs/sands/karlsruhe_fine_sand_calibrated.yaml \
-        --tests OE1 OE4 OE8 OE12 --out docs/calibration_karlsruhe/elastic
+        --tests OE1 OE5 OE9 OE12 --out docs/calibration_karlsruhe/oe_elastic/stage_one
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ def score(sim, meas: pd.DataFrame) -> float:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sand", type=Path)
-    ap.add_argument("--tests", nargs="+", default=["OE1", "OE4", "OE8", "OE12"])
+    ap.add_argument("--tests", nargs="+", default=["OE1", "OE5", "OE9", "OE12"])
     ap.add_argument("--out", type=Path, default=ROOT / "outputs" / "karlsruhe_elastic")
     a = ap.parse_args(argv)
     base = C.load_sand(a.sand).model_dump(mode="json", by_alias=True)
