@@ -31,7 +31,7 @@ PROBE_STEP_DEG = 4.0  # consecutive images farther apart than this are bisected 
 PROBE_BISECTIONS = 12  # ... this many times at the most (else nothing is proven)
 PROBE_SIZES = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5)  # the sizes of a probed increment of stress, relative to p ...
 PROBE_AGREE = 2  # ... of which this many at least give a closed curve, and every one that does agrees
-PROBE_NUDGE = 1e-3  # [rad]
+PROBE_NUDGE = 1e-3  # a probe that cannot be solved is retried this far to either side [rad]
 PROBE_MARGIN_DEG = 2.0  # the driven direction lies this far from every image at the least
 
 
@@ -101,7 +101,7 @@ def _covered_arc(ph: list[float]):
     """The arc [start, start + width] of directions a closed curve of image directions sweeps, as
     the union of the short arcs between consecutive images: (start, width) where it is one arc short
     of the full circle, None where it covers every direction."""
-    steps = sorted(((ph[i], _diff(ph[i], ph[(i + 1) % len(ph)])) for i in range(len(ph))), key=lambda s: s[0])
+    steps = [(ph[i], _diff(ph[i], ph[(i + 1) % len(ph)])) for i in range(len(ph))]
     cover = np.zeros(3600, bool)  # tenths of a degree
     for a, d in steps:
         lo, hi = (a, a + d) if d >= 0 else (a + d, a)
