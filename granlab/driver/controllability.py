@@ -127,8 +127,9 @@ def uncovered(response, r: Restriction, p_kPa: float):
     (driven direction, covered arc start, covered arc width) in degrees of the plane of the two
     driven strains, else None (covered, or not proven: a restriction of another form, fewer than
     PROBE_AGREE of the PROBE_SIZES giving a closed curve (a probe that fails, a curve that cannot be
-    resolved), one of them covering it, a margin too thin).  response: d sigma [kPa] -> d eps, the material's stress-controlled increment
-    (``stress_response``), raising ControlFailure where it cannot be solved; p_kPa scales the probes."""
+    resolved), one of them covering it, a margin too thin).  response: d sigma [kPa] -> d eps,
+    the material's stress-controlled increment (``stress_response``), raising ControlFailure where
+    it cannot be solved; p_kPa scales the probes."""
     plane = _plane(r)
     if plane is None:
         return None
