@@ -373,7 +373,7 @@ class _StepRun:
         """A solver's stop of the step at its committed state, where no increment of stress the test
         allows gives an increment of strain in the step's driven direction (``controllability.uncovered``):
         the stop with that proof added, a model limit; else the stop as it is."""
-        if model_limit(stop.reason) or not any(k in stop.reason for k in _SOLVER_STOPS):
+        if not solver_stop(stop.reason):
             return stop
         t = self.t
         t.stats["controllability_checks"] = t.stats.get("controllability_checks", 0) + 1
@@ -960,13 +960,18 @@ def model_limit(reason: str) -> bool:
     return any(k in reason for k in MODEL_LIMITS)
 
 
+def solver_stop(reason: str) -> bool:
+    """A stop of the solver (the material point's Newton, the budget of increments, an error that does
+    not shrink), not a limit of the model (``model_limit``)."""
+    return not model_limit(reason) and any(k in reason for k in _SOLVER_STOPS)
+
+
 def rerun_implicit(res: Result) -> bool:
     """Whether a test stopped on a failure of the solver that the implicit ratios alpha^b, alpha^d may
     avoid: the material point's Newton, the budget of increments, an error that does not shrink;
     not a limit of the model (``model_limit``), nor a stop the loading programme causes (the
     strain limit, a drained unloading to zero stress, an initial state the model cannot take)."""
-    return (res.status == FAILED and not model_limit(res.reason)
-            and any(k in res.reason for k in _SOLVER_STOPS) and " stopped at " in res.reason)
+    return res.status == FAILED and solver_stop(res.reason) and " stopped at " in res.reason
 
 
 def _run_test(cfg: C.Config, test: C.TestConfig, material: Material | None) -> Result:
