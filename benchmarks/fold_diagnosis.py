@@ -2,7 +2,7 @@
 """Is a "no descent" stop a fold of the contacts' equilibrium, or a weakness of the solver?
 
     python benchmarks/fold_diagnosis.py [--scale kn_over_fn] [--case karlsruhe 20 undrained_compression_p200 ...]
-        [--at first|last] [--line]
+        [--at first|last] [--line] [--sets 64]
 
 For each case (a set of the robustness sweep, ``benchmarks/robustness_sweep.py``, and one of its
 paths) the test is run at the default numerics until its first increment that the material
@@ -67,12 +67,12 @@ MAX_UNITS = 12
 CONTROL_BACK = 20
 
 
-def first_failure(scale: str, dname: str, i: int, path: str, at: str = "first"):
+def first_failure(scale: str, dname: str, i: int, path: str, at: str = "first", n_sets: int = 64):
     """(material, committed state, strain guess, control, control case) of the first increment
     of the case that the material Newton could not solve (``at="last"``: the last, the one the
     run stopped on after its cut-backs; the control case: the same four of a solved increment up
     to CONTROL_BACK increments before), or None if every increment was solved."""
-    par = next(p for d, k, p in RS.design(64, scale, 2026) if d == dname and k == i)
+    par = next(p for d, k, p in RS.design(n_sets, scale, 2026) if d == dname and k == i)
     initial, steps = RS._paths(RS.critical_void_ratio(par))[path]
     cfg = C.config_from_dict({"sand": {"name": f"{dname}-{i}", "source": "robustness sweep", "parameters": par},
                               "fabric": RS.design_fabric(dname),
@@ -233,11 +233,13 @@ def main(argv=None):
                     help="diagnose the first increment the Newton could not solve, or the last (the stop)")
     ap.add_argument("--line", action="store_true",
                     help="also sample the merit along the Newton steps of that increment")
+    ap.add_argument("--sets", type=int, default=64,
+                    help="the size of the sweep's design the sets are taken from (its --sets)")
     a = ap.parse_args(argv)
     cases = [(d, int(k), p) for d, k, p in a.case] if a.case else CASES
     for dname, i, path in cases:
         print(f"== {a.scale} {dname} set {i} {path}")
-        got, res = first_failure(a.scale, dname, i, path, a.at)
+        got, res = first_failure(a.scale, dname, i, path, a.at, a.sets)
         print(f"  the run: {res.status}; {res.reason}")
         if got is None:
             print("  every increment was solved")

@@ -118,18 +118,22 @@ def _solve_pivoted(A, b):
     return x
 
 
+def as_control(r: Restriction, sigma_kPa: np.ndarray, tol: float) -> Control:
+    """The restriction r as the material Newton takes it, its residuals scaled to stress relative
+    to p on the stress rows and to strain (by 1e-3) on the others."""
+    p = max(abs((float(sigma_kPa[0]) + float(sigma_kPa[1]) + float(sigma_kPa[2])) / 3.0), 1.0)
+    scale = np.array([p if r.stress_rows[i] else 1e-3 for i in range(6)])
+    return Control(r.M, r.N, r.b, scale, tol)
+
+
 def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess: np.ndarray,
                 tol: float = 1e-8, max_iter: int = 12):
     """Find d_eps with M d_sigma + N d_eps = b.  Returns
     (d_eps, sigma_kPa, new_state, D, ControlInfo).  Raises ControlFailure."""
-    p = max(abs((float(sigma_kPa[0]) + float(sigma_kPa[1]) + float(sigma_kPa[2])) / 3.0), 1.0)
-    srow = r.stress_rows
-    # restriction residuals are scaled to relative stress (by p) and to strain
-    scale = np.array([p if srow[i] else 1e-3 for i in range(6)])
-    deps = _solve6(r.M @ D_guess + r.N, r.b, srow)
+    deps = _solve6(r.M @ D_guess + r.N, r.b, r.stress_rows)
     # the restriction joins the material's own Newton: one solve per increment
     try:
-        deps, sig, new, D, info = material.update_mixed(state, Control(r.M, r.N, r.b, scale, tol), deps)
+        deps, sig, new, D, info = material.update_mixed(state, as_control(r, sigma_kPa, tol), deps)
     except IncrementFailure as exc:
         raise ControlFailure(f"material point: {exc.reason}", final=exc.final) from None
     return deps, sig, new, D, ControlInfo(info.iterations, info.residual)

@@ -23,9 +23,9 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import config as C
-from ..micromech import IncrementFailure, Material, MaterialError, Numerics
+from ..micromech import IncrementFailure, Material, MaterialError, Numerics, rate
 from ..micromech.voigt import eps_q_invariant, q_invariant
-from .control import ControlFailure, ControlInfo, solve_mixed
+from .control import ControlFailure, ControlInfo, Restriction, as_control, solve_mixed
 from .controllability import stress_response, uncovered
 from .steps import Context, StepKind, is_undrained, kind_of
 from .targets import Targets
@@ -377,13 +377,14 @@ class _StepRun:
             return stop
         t = self.t
         t.stats["controllability_checks"] = t.stats.get("controllability_checks", 0) + 1
+        r = self.kind.restriction(t.ctx, PROBE_INCREMENT * self.h_nom)
         try:
-            found = uncovered(stress_response(t.mat, t.state, t.ctx.sigma, t.D, t.num.control_tol),
-                              self.kind.restriction(t.ctx, PROBE_INCREMENT * self.h_nom), t.ctx.mean_stress())
+            found = uncovered(stress_response(t.mat, t.state, t.ctx.sigma, t.D, t.num.control_tol), r,
+                              t.ctx.mean_stress())
         except (MaterialError, ArithmeticError, np.linalg.LinAlgError):
             found = None
         if found is None:
-            return stop
+            return self._no_rate_solution(stop, r)
         want, start, width = found
         start = (start + 180.0) % 360.0 - 180.0
         rows = self.kind.driven_strains
@@ -392,6 +393,29 @@ class _StepRun:
                          f"material's stress-controlled increments give only {start:.0f} to {start + width:.0f} "
                          f"deg), however small: a loss of control under strain (a model limit of this "
                          f"parameter set, static liquefaction where the test is undrained)")
+
+    def _no_rate_solution(self, stop: TestFailure, r) -> TestFailure:
+        """The stop with the proof that the rate problem of the step has no solution at its committed
+        state (``rate.patterns``: no pattern of loading and unloading of the contacts on their yield
+        surface is consistent), a model limit; else the stop as it is.  Not where the ratios
+        alpha^b, alpha^d are lagged under ``numerics.bounds_update: auto``: that run's solver stop
+        is rerun with them implicit (``run_test``), and the rerun's stop is the one checked."""
+        t = self.t
+        if t.num.bounds_update == "auto":
+            return stop
+        t.stats["rate_checks"] = t.stats.get("rate_checks", 0) + 1
+        # the rate: the increment's restriction less its corrections of the stress drifts
+        r = Restriction(r.M, r.N, r.b - self.kind.restriction(t.ctx, 0.0).b, r.stress_rows)
+        try:
+            found = rate.patterns(t.mat, t.state, as_control(r, t.ctx.sigma, t.num.control_tol))
+        except (MaterialError, ArithmeticError, np.linalg.LinAlgError):
+            found = None
+        if found is None or found.consistent:
+            return stop
+        return self.fail(stop.q, f"{stop.reason}; {NO_CONTINUATION}: none of the {found.tried} patterns of "
+                         f"loading and unloading of the {found.on_surface} contacts on their yield surface "
+                         f"solves the rate problem of the step at its committed state, so no increment, "
+                         f"however small, continues it (a model limit of this parameter set)")
 
     def _check_budget(self) -> None:
         num, ctx = self.t.num, self.t.ctx
@@ -917,8 +941,8 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
 
     With ``numerics.bounds_update: auto`` the ratios alpha^b, alpha^d are lagged, and a test they
     stop on a failure of the solver (``rerun_implicit``) is run again whole with them implicit; the
-    rerun's result is kept where it reaches the test's end, with a note, else the lagged one, with
-    the rerun's stop in a note.  The lag is a fixed-point iteration of the ratios with one step per
+    rerun's result is kept where it reaches the test's end or stops on a limit of the model
+    (``model_limit``), with a note, else the lagged one, with the rerun's stop in a note.  The lag is a fixed-point iteration of the ratios with one step per
     increment, which oscillates or folds where their feedback on the stress is strong
     (docs/model_choices.md, "The bounding and dilatancy ratios in the increment")."""
     res = _run_test(cfg, test, material)
@@ -932,6 +956,12 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
         res_i.meta["bounds_update"] = "implicit"
         res_i.notes.insert(0, f"{lagged}; it was rerun whole with them implicit (numerics.bounds_update: auto), "
                               f"which these rows are")
+        return res_i
+    if model_limit(res_i.reason):  # the rerun's stop is proven the model's: it is the result
+        res_i.run_time_s += res.run_time_s
+        res_i.meta["bounds_update"] = "implicit"
+        res_i.notes.insert(0, f"{lagged}; it was rerun whole with them implicit (numerics.bounds_update: auto), "
+                              f"which these rows are, up to a limit of the model")
         return res_i
     res.run_time_s += res_i.run_time_s
     res.reason = res.reason.replace(_IMPLICIT_HINT, "with them implicit the rerun stopped too")

@@ -126,8 +126,11 @@ def fold_note(m: float, fn, fr, al, ab: float) -> str:
         return ""
     return (f"; {idx.size} contacts on their yield surface are past their bound (alpha.s/alpha^b up to "
             f"{float(np.max(ratio)):.4g} > 1) and soften while the stress loads them: a fold of the contacts' "
-            f"equilibrium, which has no continuous solution here (where the ratios alpha^b, alpha^d lag behind "
-            f"the increment, numerics.bounds_update: implicit may avoid it)")
+            f"equilibrium, which has no continuous solution here{LAG_HINT}")
+
+
+LAG_HINT = " (where the ratios alpha^b, alpha^d lag behind the increment, numerics.bounds_update: implicit may avoid it)"
+IMPLICIT_NOTE = " (with the ratios alpha^b, alpha^d implicit)"  # LAG_HINT where they are (Material._advance)
 
 
 def limit_note(pp, fn, fr, al, fn0, ab: float, ad: float) -> str:

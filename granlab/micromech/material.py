@@ -27,8 +27,8 @@ from . import directions as dirs
 from . import fabric as fab
 from .contact import CONTRACTANCY_LIMITS, HARDENING_MEMORIES, HARDENING_SCALES, ContactParams
 from .critical_state import bounding_ratios, critical_void_ratio
-from .homogenize import (Control, Coupling, IncrementFailure, SolveInfo, build_coupling, macro_tangent,
-                         solve_increment)
+from .homogenize import (IMPLICIT_NOTE, LAG_HINT, Control, Coupling, IncrementFailure, SolveInfo, build_coupling,
+                         macro_tangent, solve_increment)
 from ._kernels import KernelSignatureError
 from .increment import BORDERED_TANGENT, FALLBACK, c_of, predictors, solve_fast
 from .state import State
@@ -158,6 +158,11 @@ class Material:
         p = self.params
         return bounding_ratios(e, self.critical_void_ratio(p_kPa), p.phi_c_deg, p.m, p.n_b, p.n_d,
                                p.dilatancy_form)
+
+    def state_bounds(self, state: State) -> tuple[float, float]:
+        """(alpha_c^b, alpha_c^d) at a committed state: those of its void ratio and mean stress."""
+        sg = state.sigma
+        return self.bounds(state.e, float(sg[0] + sg[1] + sg[2]) / 3.0 / KPA)
 
     def _check_e(self, e: float) -> None:
         co = self.params.coordination
@@ -348,10 +353,8 @@ class Material:
 
     def _advance(self, state: State, deps: np.ndarray, control: Control | None):
         e = state.e
-        sg = state.sigma
-        p_kPa = float(sg[0] + sg[1] + sg[2]) / 3.0 / KPA
         cm = self._coupling_model(e)
-        ab, ad = self.bounds(e, p_kPa)
+        ab, ad = self.state_bounds(state)
         N = state.fn.size
         # predictors: linearised about the last increment; the last increment scaled;
         # the uniform-strain (Voigt) field.  The material Newton starts from the best.
@@ -360,7 +363,12 @@ class Material:
                    self.params.d50_mm, dd0)
         dbounds = None
         if self.numerics.bounds_update == "implicit":
-            out, dbounds = self._solve_implicit_bounds(state, cm, deps, dd0, ab, ad, control)
+            try:
+                out, dbounds = self._solve_implicit_bounds(state, cm, deps, dd0, ab, ad, control)
+            except IncrementFailure as exc:  # the fold note's hint at the lag does not apply here
+                exc.reason = exc.reason.replace(LAG_HINT, IMPLICIT_NOTE)
+                exc.args = (exc.reason,)
+                raise
         else:
             out = self._solve(state, cm, deps, dd0, ab, ad, control)
         fn0 = state.fn0

@@ -1,0 +1,136 @@
+"""The rate problem's patterns (``micromech/rate.py``): a path from a state where no pattern of
+loading and unloading of the contacts on their yield surface is consistent has no quasi-static
+continuation, and the driver names such a stop a model limit.
+
+Closed forms: springs on one yield surface each, elastic stiffness k_e > 0 and plastic tangent
+k_p, the elastic trial of each leaving the surface where its displacement rate is positive.
+- One spring loaded by a force rate df: hardening (k_p > 0) has exactly one consistent pattern
+  for either sign of df; softening (k_p < 0) has none for df > 0 (it cannot take more force) and
+  two for df < 0 (it unloads, or slips on with a falling force).
+- Two springs in parallel (one displacement d), loaded by the total force rate dF > 0: only both
+  plastic can be consistent (one plastic and one elastic would need d > 0 and d < 0 at once, both
+  elastic a trial that leaves), and it is where k_p1 + k_p2 > 0.
+
+The material: a set of the robustness sweep (``benchmarks/robustness_sweep.py --sets 1024``, seed
+2026, design ``karlsruhe`` set 198) inside the bounds of ``configs/calibrate_karlsruhe.yaml``, whose
+dense drained test at 400 kPa stopped at eps_a = 3.5 % with eight contacts past their bound
+under five hardening scales."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from granlab import config as C
+from granlab.driver import run as R
+from granlab.driver import run_test
+from granlab.driver.control import Restriction, as_control, solve_mixed
+from granlab.micromech import rate
+
+
+def _springs(ke, kp, parallel=False):
+    """(solve, trial) of springs loaded by one force rate (parallel: one displacement)."""
+    ke, kp = np.asarray(ke, float), np.asarray(kp, float)
+
+    def solve(df):
+        def s(pat):
+            k = np.where(np.asarray(pat, bool), kp, ke)
+            if parallel:
+                d = df / k.sum()
+                return np.full(k.size, d)
+            return df / k
+        return s
+
+    def trial(d):
+        return np.sign(ke * d) * 0.5  # the cosine of the trial with the normal: only its sign counts
+    return solve, trial
+
+
+@pytest.mark.parametrize("kp, df, expected", [(0.3, 1.0, 1), (0.3, -1.0, 1), (-0.3, 1.0, 0), (-0.3, -1.0, 2)])
+def test_one_spring(kp, df, expected):
+    solve, trial = _springs([1.0], [kp])
+    assert rate.count_consistent(1, solve(df), trial) == expected
+
+
+@pytest.mark.parametrize("kp1, kp2, expected", [(0.2, 0.1, 1), (0.2, -0.1, 1), (-0.2, 0.1, 0), (-0.2, -0.1, 0)])
+def test_two_springs_in_parallel(kp1, kp2, expected):
+    solve, trial = _springs([1.0, 2.0], [kp1, kp2], parallel=True)
+    assert rate.count_consistent(2, solve(1.0), trial) == expected
+
+
+def test_a_trial_on_the_surface_or_a_singular_pattern_proves_nothing():
+    solve, _ = _springs([1.0], [0.3])
+    assert rate.count_consistent(1, solve(1.0), lambda d: np.zeros(1)) is None
+    assert rate.count_consistent(1, lambda pat: None, lambda d: np.ones(1)) is None
+
+
+def test_every_pattern_is_tried_once():
+    seen = []
+
+    def solve(pat):
+        seen.append(pat)
+        return np.array([0.5, -0.5, 0.5])  # one solution whatever the pattern: only (T, F, T) keeps it
+    assert rate.count_consistent(3, solve, lambda d: d) == 1
+    assert sorted(seen) == sorted(itertools.product((False, True), repeat=3))
+
+
+KARLSRUHE_198 = {"kn0_N_per_mm": 9.306247550466447, "ne": 0.04, "krR": 0.26, "phi_c_deg": 30.100705165416002,
+                 "e_ref": 1.07954257465899, "lambda": 0.25037998396951444, "xi": 0.19288218161091208,
+                 "n_b": 4.062177192885429, "n_d": 6.738846116699278, "A_d": 3.4226024990627857,
+                 "h": 3.5609444861830264, "d50_mm": 0.14, "hardening_scale": "kn_over_fn", "hardening_memory": "none"}
+E0_198 = 0.6615855689639073  # the sweep's dense drained test at 400 kPa
+
+
+def _cfg(numerics=None):
+    d = {"sand": {"name": "karlsruhe-198", "source": "robustness sweep", "parameters": KARLSRUHE_198},
+         "tests": [{"name": "dense", "initial": {"p_kPa": 400.0, "e0": E0_198},
+                    "steps": [{"kind": "triaxial", "drainage": "drained", "until": {"eps_a": 0.2}}]}]}
+    if numerics:
+        d["numerics"] = numerics
+    return C.config_from_dict(d)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_solved_path_has_its_pattern_at_every_state(sign):
+    """A drained compression (sign 1) or extension (-1) from 400 kPa, marched in solved increments
+    growing from 2e-6: every state on the way with one to MAX_CONTACTS contacts on their surface
+    (the groups of the rule join it at first yield) has a consistent pattern for the next
+    increment in the same direction.  The check never calls a state without continuation that has
+    one (a wrong tangent, normal or loading criterion would)."""
+    cfg = _cfg()
+    mat = R.build_material(cfg, cfg.tests[0])
+    sig = np.array(cfg.tests[0].initial.stress(), float)
+    state = mat.initial_state(sig, E0_198)
+    M, N = np.zeros((6, 6)), np.zeros((6, 6))
+    N[0, 0] = 1.0
+    for i in range(1, 6):
+        M[i, i] = 1.0
+    D, checked = np.eye(6) * 1e5, 0
+    for k in range(24):
+        b = np.zeros(6)
+        b[0] = sign * 2e-6 * 1.15 ** k
+        b[1], b[2] = 400.0 - sig[1], 400.0 - sig[2]
+        deps, sig, state, D, _ = solve_mixed(mat, state, sig, Restriction(M, N, b), D)
+        rate_b = np.zeros(6)
+        rate_b[0] = sign * 1e-6
+        found = rate.patterns(mat, state, as_control(Restriction(M, N, rate_b), sig, 1e-6))
+        if found is not None and found.on_surface:
+            checked += 1
+            assert found.consistent >= 1, (float(sig[0] - sig[1]), found)
+    assert checked >= 2
+
+
+@pytest.mark.slow
+def test_a_fold_of_a_drained_test_is_a_model_limit():
+    """The dense drained test of set 198 stops where its eight contacts past their bound leave no
+    consistent pattern: under bounds_update auto the lagged run stops, the implicit rerun stops at
+    eps_a = 3.45 %, and the check proves it there: the result is the rerun's, a model limit."""
+    cfg = _cfg()
+    res = run_test(cfg, cfg.tests[0])
+    assert res.status == R.FAILED and R.NO_CONTINUATION in res.reason and R.model_limit(res.reason)
+    assert "none of the 256 patterns" in res.reason and "8 contacts on their yield surface" in res.reason
+    assert 0.033 < res.data["eps_a"].iloc[-1] < 0.036
+    assert res.meta["bounds_update"] == "implicit" and res.notes[0].startswith("with the ratios alpha^b")
+    assert "implicit may avoid it" not in res.reason
+    assert np.all(np.isfinite(res.data.drop(columns=["b"], errors="ignore").to_numpy(float)))
