@@ -2,7 +2,7 @@
 """Robustness sweep: many parameter sets, every loading path, count what fails and why.
 
     python benchmarks/robustness_sweep.py [--sets 1024] [--scales kn_over_fn none]
-        [--workers 2] [--seed 2026] [--out outputs/robustness] [--report docs/robustness.md]
+        [--workers 2] [--seed 2026] [--out outputs/robustness] [--report docs/robustness.md] [--redo-stops]
 
 Designs (scrambled Sobol points, seeded):
   * ``karlsruhe``: over the bounds of configs/calibrate_karlsruhe.yaml (log scale where it
@@ -197,21 +197,32 @@ def run_set(job) -> list[dict]:
     return rows
 
 
+def _key(r: dict) -> tuple:
+    return r["scale"], r["design"], int(r["set"])
+
+
 def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, log=print,
-          numerics: dict | None = None) -> list[dict]:
+          numerics: dict | None = None, redo_stops: bool = False) -> list[dict]:
+    """Run the sets of the design not yet in ``out/results.csv`` (redo_stops: instead, only the sets
+    with a run stopped on the solver, ``model_limit`` false, their rows replaced)."""
     out.mkdir(parents=True, exist_ok=True)
     path = out / "results.csv"
-    done: set[tuple] = set()
     rows: list[dict] = []
     if path.exists():
         with open(path, newline="") as f:
-            for r in csv.DictReader(f):
-                rows.append(r)
-                done.add((r["scale"], r["design"], int(r["set"])))
+            rows = list(csv.DictReader(f))
+    redo = {_key(r) for r in rows if r["status"] not in ("completed", "liquefied") and not model_limit(r["reason"])}
+    if redo_stops and redo:
+        rows = [r for r in rows if _key(r) not in redo]
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            w.writeheader()
+            w.writerows({c: r.get(c, "") for c in COLUMNS} for r in rows)
+    done = {_key(r) for r in rows}
     jobs = []
     for scale in scales:
         for dname, i, par in design(n_sets, scale, seed):
-            if (scale, dname, i) in done:
+            if (scale, dname, i) in done or (redo_stops and (scale, dname, i) not in redo):
                 continue
             fabric = design_fabric(dname)
             jobs.append((scale, dname, i, par, fabric, numerics or {}))
@@ -341,6 +352,9 @@ def main(argv=None):
                     help="numerics.bounds_update: implicit (the bounding and dilatancy ratios at the end of each increment)")
     ap.add_argument("--bounds-tol", type=float, default=None,
                     help="numerics.bounds_tol with --implicit-bounds (default: the config's default)")
+    ap.add_argument("--redo-stops", action="store_true",
+                    help="rerun only the sets of --out's results.csv with a run stopped on the solver (not a "
+                         "model limit), with today's code, replacing their rows")
     ap.add_argument("--recheck-limit-points", type=Path, default=None, metavar="RESULTS_CSV",
                     help="rerun the model-limit stops of a results.csv at smaller increments and print the table")
     a = ap.parse_args(argv)
@@ -350,7 +364,7 @@ def main(argv=None):
     cmd = "python benchmarks/robustness_sweep.py " + " ".join(argv if argv is not None else sys.argv[1:])
     rows = sweep(a.sets, a.scales, a.seed, a.workers, a.out,
                  numerics=({"bounds_update": "implicit", **({} if a.bounds_tol is None else {"bounds_tol": a.bounds_tol})}
-                           if a.implicit_bounds else None))
+                           if a.implicit_bounds else None), redo_stops=a.redo_stops)
     text = report(rows, cmd.strip())
     (a.out / "report.md").write_text(text)
     if a.report:

@@ -25,7 +25,6 @@ import itertools
 from typing import NamedTuple
 
 import numpy as np
-import scipy.linalg
 
 from . import contact
 from .contact import ContactFailure, integrate_with_tangent
@@ -68,6 +67,8 @@ def count_consistent(n: int, solve, trial) -> int | None:
 def _solve_equilibrated(J: np.ndarray, rhs: np.ndarray) -> np.ndarray | None:
     """x with J x = rhs, or None where J, its rows and then its columns scaled to a largest entry
     of 1 (its blocks are in different units), has a 1-norm condition number above COND_MAX."""
+    import scipy.linalg  # here: the package does not import scipy.linalg (tests/test_blas_preload.py)
+
     r = 1.0 / np.maximum(np.abs(J).max(axis=1), 1e-300)
     A = J * r[:, None]
     c = 1.0 / np.maximum(np.abs(A).max(axis=0), 1e-300)
