@@ -127,13 +127,17 @@ def as_control(r: Restriction, sigma_kPa: np.ndarray, tol: float) -> Control:
 
 
 def solve_mixed(material, state, sigma_kPa: np.ndarray, r: Restriction, D_guess: np.ndarray,
-                tol: float = 1e-8, max_iter: int = 12):
+                tol: float = 1e-8, max_iter: int = 12, guess=None):
     """Find d_eps with M d_sigma + N d_eps = b.  Returns
-    (d_eps, sigma_kPa, new_state, D, ControlInfo).  Raises ControlFailure."""
-    deps = _solve6(r.M @ D_guess + r.N, r.b, r.stress_rows)
+    (d_eps, sigma_kPa, new_state, D, ControlInfo).  Raises ControlFailure.  guess: (d_eps, the
+    contacts' displacements (N, 3)) that start the Newton, where given, instead of D_guess's."""
+    if guess is None:
+        deps, dd = _solve6(r.M @ D_guess + r.N, r.b, r.stress_rows), None
+    else:
+        deps, dd = guess
     # the restriction joins the material's own Newton: one solve per increment
     try:
-        deps, sig, new, D, info = material.update_mixed(state, as_control(r, sigma_kPa, tol), deps)
+        deps, sig, new, D, info = material.update_mixed(state, as_control(r, sigma_kPa, tol), deps, dd)
     except IncrementFailure as exc:
         raise ControlFailure(f"material point: {exc.reason}", final=exc.final) from None
     return deps, sig, new, D, ControlInfo(info.iterations, info.residual)

@@ -448,6 +448,8 @@ class _StepRun:
         smaller until its error estimate passes: (solution, size, last, cut-backs)."""
         t, num = self.t, self.t.num
         cut = rejected = 0
+        anchored = rate_tried = False
+        h_cut = h_try  # where the cut-backs start
         while True:
             try:
                 r = self.kind.restriction(t.ctx, h_try)
@@ -457,12 +459,17 @@ class _StepRun:
                     raise self.fail(q_old, exc.reason) from None
                 cut += 1
                 t.stats["cutbacks"] += 1
-                if cut > num.max_cutbacks:
+                if cut <= num.max_cutbacks:
+                    h_try *= 0.5
+                    last = False
+                    continue
+                got = None if rate_tried else self._rate_started(min(h_cut, h_try * 2.0 ** num.max_cutbacks))
+                rate_tried = True
+                if got is None:
                     raise _Rollback(self.fail(q_old, f"{exc.reason} after {num.max_cutbacks} "
                                               f"cut-backs (increment {h_try:.3g})")) from None
-                h_try *= 0.5
+                sol, h_try = got
                 last = False
-                continue
             if not self.adaptive:
                 return sol, h_try, last, cut
             err = self.err = self._error(sol, q_old["p_kPa"], h_try)
@@ -475,14 +482,48 @@ class _StepRun:
             # branch of a softening increment), or the committed state itself was reached by
             # such a jump: the last increment is undone and redone smaller
             if h_try <= PLATEAU_SHRINK * h_first and err >= PLATEAU_ERROR * err_first:
-                raise _Rollback(self.fail(q_old, f"the local error stays at {err:.2e} of p however small the "
-                                          f"increment (down to {h_try:.3g}): no continuous solution from this state"))
+                if self.history or anchored:
+                    raise _Rollback(self.fail(q_old, f"the local error stays at {err:.2e} of p however small "
+                                              f"the increment (down to {h_try:.3g}): no continuous solution from "
+                                              f"this state"))
+                # nothing of the step to undo: the first try may be the jump (a solution on another
+                # branch whose error happened to be small), so the plateau is measured again from here
+                anchored, err_first, h_first = True, err, h_try
             if h_try <= self.h_min or rejected >= MAX_REJECTIONS:
                 return sol, h_try, last, cut
             rejected += 1
             t.stats["rejected"] += 1
             h_try = max(self.h_min, h_try * max(MIN_SHRINK, SAFETY * (num.error_tol / err) ** 0.5))
             last = False
+
+    def _rate_started(self, h0: float):
+        """Where the material Newton cannot solve the increment at any of its cut-backs: the
+        increment started at the continuation of the rate problem of the committed state, where it
+        has exactly one consistent pattern of loading and unloading contacts (``rate.patterns``),
+        tried at h0 and RATE_START_SHRINK-fold smaller sizes: (solution, size), else None.  The
+        Newton's own predictors extrapolate the last increment, whose pattern is not this one at a
+        switch of the contacts; the rate solution has the right one, and at a small enough size
+        leaves the Newton only the curvature of the path."""
+        t = self.t
+        r0 = self.kind.restriction(t.ctx, 0.0)
+        r1 = self.kind.restriction(t.ctx, h0)
+        unit = Restriction(r1.M, r1.N, r1.b - r0.b, r1.stress_rows)
+        t.stats["rate_starts"] = t.stats.get("rate_starts", 0) + 1
+        try:
+            found = rate.patterns(t.mat, t.state, as_control(unit, t.ctx.sigma, t.num.control_tol), grouped=True)
+        except (MaterialError, ArithmeticError, np.linalg.LinAlgError):
+            return None
+        if found is None or found.dd is None:
+            return None
+        for k in range(RATE_START_TRIES):
+            f = RATE_START_SHRINK ** k
+            r = self.kind.restriction(t.ctx, f * h0)
+            try:
+                return _Solution(*solve_mixed(t.mat, t.state, t.ctx.sigma, r, t.D, tol=t.num.control_tol,
+                                              guess=(f * found.deps, f * found.dd))), f * h0
+            except ControlFailure:
+                continue
+        return None
 
     def _error(self, sol: _Solution, p_kPa: float, h: float) -> float:
         """The increment's local error estimate (``local_error``), its forward step predicted by
@@ -971,6 +1012,8 @@ def run_test(cfg: C.Config, test: C.TestConfig, material: Material | None = None
 
 
 # the stops a parameter set itself causes, not the solver (``model_limit``)
+RATE_START_TRIES = 4  # sizes of an increment started at the rate problem's continuation (_StepRun._rate_started) ...
+RATE_START_SHRINK = 0.125  # ... each this fraction of the one before
 NO_CONTINUATION = "the path has no quasi-static continuation"  # _StepRun._uncontrollable
 PROBE_INCREMENT = 1e-3  # the increment whose driven direction _uncontrollable checks: this fraction of the step's largest
 MODEL_LIMITS = ("limit point of its force-slip law", "coordination number", "a snap-back of the equilibrium path",

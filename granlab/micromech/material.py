@@ -201,11 +201,12 @@ class Material:
         IncrementFailure."""
         return self._advance(state, np.array(d_eps, dtype=float), None)[1:]  # a copy: the new state adopts it
 
-    def update_mixed(self, state: State, control: Control, d_eps_guess):
+    def update_mixed(self, state: State, control: Control, d_eps_guess, dd_guess=None):
         """Integrate one mixed-control increment, control.M d_sigma_kPa + control.N d_eps
-        = control.b, solved together with the contact equilibrium (d_eps_guess starts it).
+        = control.b, solved together with the contact equilibrium (d_eps_guess starts it, and
+        dd_guess (N, 3), where given, is the first predictor of the contacts' displacements).
         Returns (d_eps, sigma_kPa, new_state, D_kPa, info) or raises IncrementFailure."""
-        return self._advance(state, np.array(d_eps_guess, dtype=float), control)
+        return self._advance(state, np.array(d_eps_guess, dtype=float), control, dd_guess)
 
     def _coupling_model(self, e: float) -> np.ndarray:
         """The packed N/V model of an increment from void ratio e for ``increment.c_of``:
@@ -351,7 +352,7 @@ class Material:
             f"alpha^d = {y[1]:.6g}, off their end values by {np.max(np.abs(r) / np.abs(y)):.2e} after "
             f"{it} iterations)", out[5])
 
-    def _advance(self, state: State, deps: np.ndarray, control: Control | None):
+    def _advance(self, state: State, deps: np.ndarray, control: Control | None, dd_guess=None):
         e = state.e
         cm = self._coupling_model(e)
         ab, ad = self.state_bounds(state)
@@ -361,6 +362,8 @@ class Material:
         dd0 = np.empty((3, N, 3))  # the compiled increment takes them stacked; the general solver, each
         predictors(state.dd_last, state.S_last, state.deps_last, deps, self.coupling.Q, self.rule.n,
                    self.params.d50_mm, dd0)
+        if dd_guess is not None:
+            dd0[0] = dd_guess
         dbounds = None
         if self.numerics.bounds_update == "implicit":
             try:

@@ -17,6 +17,12 @@ raises their force (a fold of the contacts' equilibrium, docs/robustness.md).
 contacts on the surface to try each pattern, a contact on the cap or at the limit point of its
 force-slip law (where loading no longer means a trial that leaves the surface), a pattern whose
 system is singular (its solution not unique), a trial too close to the surface to tell.
+
+Where exactly one pattern is consistent its solution is the path's tangent, with the right
+contacts loading: the driver starts an increment there when the material Newton, started from
+the last increment, fails at every cut-back (``run._StepRun._rate_started``).  For that use the
+contacts may be taken by their groups of equal normal force (``grouped``), which finds the
+symmetric solutions only and proves nothing where it finds none.
 """
 
 from __future__ import annotations
@@ -35,33 +41,48 @@ MAX_CONTACTS = 12  # the contacts on their yield surface whose 2^n patterns are 
 PROBE = 1e-13  # [mm] the slip along the force's own direction that gives a contact's plastic tangent
 TRIAL_TOL = 1e-6  # a trial closer to the surface than this (cosine of its angle with the normal) decides nothing
 COND_MAX = 1e12  # a pattern's system worse conditioned than this has no unique solution
+GROUP_TOL = 1e-9  # contacts whose normal forces agree to this fraction of the largest form a group
 
 
 class Patterns(NamedTuple):
     """The rate problem's patterns at a state: contacts on their yield surface, patterns tried,
-    consistent patterns."""
+    consistent patterns, and where exactly one is, its solution per the restrictions' b: the
+    contacts' displacements (N, 3) [mm] and the strain (6,)."""
 
     on_surface: int
     tried: int
     consistent: int
+    dd: np.ndarray | None = None
+    deps: np.ndarray | None = None
+    complete: bool = True  # every pattern of the contacts tried (else: only those of their groups)
 
 
-def count_consistent(n: int, solve, trial) -> int | None:
-    """The number of the 2^n patterns (a tuple of n booleans, True: contact i loads plastically)
-    whose solution is consistent.  solve(pattern) returns the solution, or None where the
-    pattern's system is singular; trial(solution) the n cosines of each contact's elastic trial
-    with the normal of its surface (> 0: it leaves the surface).  None where a pattern is
-    singular or a trial lies within TRIAL_TOL of the surface: the count would not be exact."""
-    found = 0
+def consistent_solutions(n: int, solve, trial) -> list | None:
+    """The solutions of the 2^n patterns (a tuple of n booleans, True: contact i loads plastically)
+    that are consistent.  solve(pattern) returns the solution, or None where the pattern's system
+    is singular; trial(solution) the n cosines of each contact's elastic trial with the normal of
+    its surface (> 0: it leaves the surface; NaN: the pattern is not consistent whatever its
+    bits).  None where a pattern is singular or a trial lies within TRIAL_TOL of the surface: the
+    list would not be exact."""
+    found = []
     for pat in itertools.product((False, True), repeat=n):
         x = solve(pat)
         if x is None:
             return None
         cos = trial(x)
+        if np.any(np.isnan(cos)):  # a unit of contacts with trials of both signs: not this pattern
+            continue
         if np.any(np.abs(cos) <= TRIAL_TOL):
             return None
-        found += bool(np.all((cos > 0.0) == np.asarray(pat, bool)))
+        if np.all((cos > 0.0) == np.asarray(pat, bool)):
+            found.append(x)
     return found
+
+
+def count_consistent(n: int, solve, trial) -> int | None:
+    """The number of ``consistent_solutions``, None where it is."""
+    found = consistent_solutions(n, solve, trial)
+    return None if found is None else len(found)
 
 
 def _solve_equilibrated(J: np.ndarray, rhs: np.ndarray) -> np.ndarray | None:
@@ -90,18 +111,36 @@ def on_surface(m: float, fn, fr, al) -> np.ndarray:
     return np.flatnonzero(r >= (1.0 - ON_SURFACE) * m * fn)
 
 
-def patterns(material, state, control: Control) -> Patterns | None:
+def _groups(fn: np.ndarray, on: np.ndarray) -> list[np.ndarray]:
+    """The contacts on the surface in groups of equal normal force (to GROUP_TOL): the orbits of the
+    direction rule under the symmetry of the loading, whose contacts share their state."""
+    groups: dict[int, list[int]] = {}
+    scale = float(np.max(fn[on])) if on.size else 1.0
+    for i in on:
+        groups.setdefault(int(round(float(fn[i]) / (GROUP_TOL * scale))), []).append(int(i))
+    return [np.array(g) for g in groups.values()]
+
+
+def patterns(material, state, control: Control, grouped: bool = False) -> Patterns | None:
     """The consistent patterns of the rate problem of the step's restrictions ``control`` (M acting
     on d_sigma in kPa, as ``Material.update_mixed`` takes it) at the committed ``state`` of the
-    material point; None where the count would not be a proof (the module's docstring)."""
+    material point; None where the count would not be a proof (the module's docstring).
+
+    grouped: where more than MAX_CONTACTS contacts are on the surface, the patterns of their groups
+    of equal normal force instead (each group loading or unloading whole, ``complete`` False): its
+    consistent patterns are solutions, but a count of 0 proves nothing (a solution may break the
+    symmetry of a group)."""
     if material.params.cap.enabled:
         return None
     cp, pp = material.contact, material.packed
     fn, fr, al, f0 = state.fn, state.fr, state.al, state.fn0
     N = fn.size
     on = on_surface(cp.m, fn, fr, al)
+    units = [np.array([i]) for i in on]
     if on.size > MAX_CONTACTS:
-        return None
+        units = _groups(fn, on) if grouped else units
+        if len(units) > MAX_CONTACTS:
+            return None
     ab, ad = material.state_bounds(state)
     for i in on:
         den = contact.loading_denominator(pp, contact.state_vector(fn, fr, al, f0, int(i)), ab, ad)
@@ -129,19 +168,34 @@ def patterns(material, state, control: Control) -> Patterns | None:
     rhs = np.zeros(s.J.shape[0])
     rhs[n3 + 6:] = control.b
 
+    pos = {int(i): k for k, i in enumerate(on)}  # contact -> its row in normal
+    unit_rows = [np.array([pos[int(i)] for i in u]) for u in units]
+
     def solve(pat):
         K = Ke.copy()
-        K[on[np.asarray(pat, bool)]] = Kp[on[np.asarray(pat, bool)]]
+        for u, b in zip(units, pat):
+            if b:
+                K[u] = Kp[u]
         s.linearize(x0._replace(contacts=x0.contacts._replace(K=K)))
-        x = _solve_equilibrated(s.J, rhs)
-        return None if x is None else x[:n3].reshape(N, 3)
+        return _solve_equilibrated(s.J, rhs)
 
-    def trial(dd):
+    def trial(x):
+        """Each unit's cosine: the one of its contacts closest to the surface, with the sign they
+        share (NaN for a unit whose contacts disagree in sign: no bit of it is consistent)."""
+        dd = x[:n3].reshape(N, 3)
         kd = np.einsum("aij,aj->ai", Ke[on], dd[on])
-        return np.einsum("ai,ai->a", normal, kd) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(kd, axis=1)
-                                                   + 1e-300)
+        cos = np.einsum("ai,ai->a", normal, kd) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(kd, axis=1)
+                                                  + 1e-300)
+        out = np.empty(len(units))
+        for k, rows in enumerate(unit_rows):
+            c = cos[rows]
+            out[k] = c[np.argmin(np.abs(c))] if np.all(c > 0) or np.all(c < 0) else np.nan
+        return out
 
-    found = count_consistent(int(on.size), solve, trial)
+    found = consistent_solutions(len(units), solve, trial)
     if found is None:
         return None
-    return Patterns(int(on.size), 2 ** int(on.size), found)
+    out = Patterns(int(on.size), 2 ** len(units), len(found), complete=len(units) == on.size)
+    if len(found) == 1:
+        out = out._replace(dd=found[0][:n3].reshape(N, 3).copy(), deps=found[0][n3 + 6:].copy())
+    return out
