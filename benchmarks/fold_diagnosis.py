@@ -45,13 +45,12 @@ import itertools
 import sys
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import granlab  # noqa: E402,F401  (before numpy's BLAS starts its threads)
+import numpy as np  # noqa: E402
 from granlab import config as C  # noqa: E402
 from granlab.driver import run_test  # noqa: E402
 from granlab.micromech import homogenize as H  # noqa: E402

@@ -28,11 +28,12 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import numpy as np
-import yaml
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+
+import granlab  # noqa: E402,F401  (before numpy: its BLAS single-threaded, as the CLI runs it)
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
 
 from granlab import config as C  # noqa: E402
 from granlab.driver.run import model_limit, reason_class  # noqa: E402
