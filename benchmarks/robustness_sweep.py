@@ -239,7 +239,8 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
             w.writeheader()
         t0 = time.perf_counter()
         pool = ProcessPoolExecutor(workers) if workers > 1 else None
-        results = pool.map(run_set, jobs, chunksize=1) if pool else map(run_set, jobs)
+        # as they come, each set whole: an interrupted sweep resumes with every finished set kept
+        results = pool.imap_unordered(run_set, jobs, chunksize=1) if pool else map(run_set, jobs)
         for k, rs in enumerate(results, 1):
             for r in rs:
                 w.writerow({c: r.get(c, "") for c in COLUMNS})
