@@ -25,7 +25,7 @@ import csv
 import math
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -240,7 +240,8 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
         t0 = time.perf_counter()
         pool = ProcessPoolExecutor(workers) if workers > 1 else None
         # as they come, each set whole: an interrupted sweep resumes with every finished set kept
-        results = pool.imap_unordered(run_set, jobs, chunksize=1) if pool else map(run_set, jobs)
+        results = (f.result() for f in as_completed([pool.submit(run_set, j) for j in jobs])) if pool \
+            else map(run_set, jobs)
         for k, rs in enumerate(results, 1):
             for r in rs:
                 w.writerow({c: r.get(c, "") for c in COLUMNS})
