@@ -140,10 +140,10 @@ def test_the_mean_stress_drive_follows_the_path_of_the_axial_strain_drive(monkey
     i = _collapse_rows(res)
     solve = R.solve_mixed
 
-    def failing_below_3_kPa(mat, state, sigma, r, D, tol):
-        if r.N[0, 0] == 1.0 and float(np.mean(sigma[:3])) < 3.0:  # the axial-strain row
+    def failing_below_3_kPa(mat, state, sigma, r, D, tol, **kw):
+        if r.N[0, 0] == 1.0 and float(np.mean(sigma[:3])) < 3.0:  # the axial-strain row, however started
             raise R.ControlFailure("made to fail")
-        return solve(mat, state, sigma, r, D, tol=tol)
+        return solve(mat, state, sigma, r, D, tol=tol, **kw)
 
     monkeypatch.setattr(R, "solve_mixed", failing_below_3_kPa)
     early = _run("compression")
