@@ -139,7 +139,9 @@ def test_a_stop_past_a_snap_through_is_located_at_its_last_row():
     """The same set under m_kr_over_fn without the memory, the ratios lagged: the path snaps through
     at eps_a = 3.63 % (q from 3754 to 1798 kPa) and the next increment of axial strain cannot be
     solved either, with no snap-back to follow.  The step stops typed and located: the last row is
-    the state the reason names, and the rows never run back in eps_a."""
+    the state the reason names, and the rows never run back in eps_a.  The rate problem of that
+    state has no consistent pattern of loading and unloading contacts (``rate.patterns``): the stop
+    is proven a model limit (until the ninth session it counted as the solver's)."""
     par = {**DENSE, "h": 3309.683331603826, "hardening_memory": "none"}
     cfg = C.config_from_dict({"sand": {"name": "karlsruhe-29", "source": "robustness sweep", "parameters": par},
                               "numerics": {"bounds_update": "lagged"},
@@ -148,7 +150,7 @@ def test_a_stop_past_a_snap_through_is_located_at_its_last_row():
     res = run_test(cfg, cfg.tests[0])
     assert res.status == "failed"
     assert any("snaps back" in n for n in res.notes)
-    assert not R.model_limit(res.reason)
+    assert R.model_limit(res.reason) and R.NO_CONTINUATION in res.reason and "none of the" in res.reason
     last = res.rows[-1]
     eps_text = res.reason.split("stopped at eps_a = ")[1].split(",")[0]
     q_text = res.reason.split(" q = ")[1].split(" kPa")[0]
