@@ -29,15 +29,15 @@ from granlab.micromech import rate
 
 
 def _springs(ke, kp, parallel=False):
-    """(solve, trial) of springs loaded by one force rate (parallel: one displacement)."""
+    """(solve, trial) of springs loaded by one force rate (parallel: one displacement), for rows
+    of patterns."""
     ke, kp = np.asarray(ke, float), np.asarray(kp, float)
 
     def solve(df):
-        def s(pat):
-            k = np.where(np.asarray(pat, bool), kp, ke)
+        def s(pats):
+            k = np.where(pats, kp, ke)
             if parallel:
-                d = df / k.sum()
-                return np.full(k.size, d)
+                return np.repeat(df / k.sum(axis=1, keepdims=True), k.shape[1], axis=1)
             return df / k
         return s
 
@@ -60,18 +60,23 @@ def test_two_springs_in_parallel(kp1, kp2, expected):
 
 def test_a_trial_on_the_surface_or_a_singular_pattern_proves_nothing():
     solve, _ = _springs([1.0], [0.3])
-    assert rate.count_consistent(1, solve(1.0), lambda d: np.zeros(1)) is None
-    assert rate.count_consistent(1, lambda pat: None, lambda d: np.ones(1)) is None
+    assert rate.count_consistent(1, solve(1.0), lambda d: np.zeros_like(d)) is None
+    assert rate.count_consistent(1, lambda pats: np.full((len(pats), 1), np.nan), lambda d: np.ones_like(d)) is None
 
 
-def test_every_pattern_is_tried_once():
+@pytest.mark.parametrize("n", [3, 9])
+def test_every_pattern_is_tried_once(n):
+    """Every one of the 2^n patterns reaches solve exactly once, in chunks (n = 9: 512 patterns,
+    two chunks), and the one consistent pattern is found."""
     seen = []
+    want = np.array([0.5, -0.5] * n)[:n]
 
-    def solve(pat):
-        seen.append(pat)
-        return np.array([0.5, -0.5, 0.5])  # one solution whatever the pattern: only (T, F, T) keeps it
-    assert rate.count_consistent(3, solve, lambda d: d) == 1
-    assert sorted(seen) == sorted(itertools.product((False, True), repeat=3))
+    def solve(pats):
+        seen.extend(map(tuple, pats))
+        return np.tile(want, (len(pats), 1))  # one solution whatever the pattern: only its own signs keep it
+    found = rate.consistent_solutions(n, solve, lambda d: d)
+    assert len(found) == 1 and np.array_equal(found[0], want)
+    assert sorted(seen) == sorted(itertools.product((False, True), repeat=n))
 
 
 KARLSRUHE_198 = {"kn0_N_per_mm": 9.306247550466447, "ne": 0.04, "krR": 0.26, "phi_c_deg": 30.100705165416002,
@@ -134,3 +139,63 @@ def test_a_fold_of_a_drained_test_is_a_model_limit():
     assert res.meta["bounds_update"] == "implicit" and res.notes[0].startswith("with the ratios alpha^b")
     assert "implicit may avoid it" not in res.reason
     assert np.all(np.isfinite(res.data.drop(columns=["b"], errors="ignore").to_numpy(float)))
+
+
+def _bordered(rng, N, on, singular_rest=False):
+    """A random bordered system of N contacts (3N + 12 unknowns) with every contact's elastic 3 x 3
+    block on its diagonal, and the elastic and plastic blocks of the contacts ``on``."""
+    n = 3 * N + 12
+    J = rng.normal(size=(n, n))
+    J[:3 * N, :3 * N] = 0.0
+    Ke = rng.normal(size=(N, 3, 3)) + 4.0 * np.eye(3)
+    Kp = Ke - rng.normal(size=(N, 3, 3))
+    for i in range(N):
+        J[3 * i:3 * i + 3, 3 * i:3 * i + 3] = Ke[i]
+    if singular_rest:  # the unknowns off the surface alone singular: one of them felt only by the others
+        k = 3 * N + 1
+        J[k, :] = 0.0
+        J[k, 3 * on[0]] = 1.0
+        J[:, k] = 0.0
+        J[3 * on[1], k] = 1.0
+    rhs = np.zeros(n)
+    rhs[3 * N + 6:] = rng.normal(size=6)
+    return J, rhs, Ke, Kp
+
+
+@pytest.mark.parametrize("singular_rest", [False, True])
+def test_each_patterns_solution_is_its_bordered_system_solved_whole(singular_rest):
+    """The condensed solve of a pattern (its Schur complement on the contacts on the surface)
+    gives the solution of the whole bordered system with those contacts' plastic blocks, by
+    numpy's dense solve; where the rest of the system alone is singular each pattern is solved
+    whole, with the same result."""
+    rng = np.random.default_rng(7)
+    N, on = 9, np.array([1, 4, 5, 8])
+    J0, rhs, Ke, Kp = _bordered(rng, N, on, singular_rest)
+    units = [np.array([1]), np.array([4, 5]), np.array([8])]
+    solve = rate._pattern_solver(J0, rhs, on, units, Ke, Kp)
+    pats = rate.pattern_bits(len(units))
+    xs = solve(pats)
+    for pat, x in zip(pats, xs):
+        J = J0.copy()
+        for u, b in zip(units, pat):
+            for i in u:
+                J[3 * i:3 * i + 3, 3 * i:3 * i + 3] = Kp[i] if b else Ke[i]
+        assert np.allclose(x, np.linalg.solve(J, rhs), rtol=1e-9, atol=1e-12 * np.abs(x).max())
+
+
+@pytest.mark.parametrize("row", [0.0, 1e-14])
+def test_a_pattern_whose_system_is_singular_has_no_solution(row):
+    """A pattern that makes the whole system singular (a plastic block with a zero row, its contact
+    free to move one way), or singular to rounding (a row that repeats another to 1e-14), is
+    refused by the condensed solve, and only that pattern."""
+    rng = np.random.default_rng(3)
+    N, on = 6, np.array([0, 3])
+    J0, rhs, Ke, Kp = _bordered(rng, N, on)
+    J0[:, 3 * N:] = 0.0  # the border decoupled from the contacts: each contact block alone
+    J0[3 * N:, :3 * N] = 0.0
+    J0[3 * N:, 3 * N:] = np.eye(12)
+    Kp[3] = Ke[3]
+    Kp[3][2, :] = Kp[3][1, :] * (1.0 + row) if row else 0.0
+    solve = rate._pattern_solver(J0, rhs, on, [np.array([0]), np.array([3])], Ke, Kp)
+    singular = np.isnan(solve(rate.pattern_bits(2))).any(axis=1)
+    assert singular.tolist() == [False, True, False, True]  # (F, F), (F, T), (T, F), (T, T)

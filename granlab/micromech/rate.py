@@ -27,7 +27,7 @@ symmetric solutions only and proves nothing where it finds none.
 
 from __future__ import annotations
 
-import itertools
+import warnings
 from typing import NamedTuple
 
 import numpy as np
@@ -57,25 +57,35 @@ class Patterns(NamedTuple):
     complete: bool = True  # every pattern of the contacts tried (else: only those of their groups)
 
 
+CHUNK = 256  # patterns solved together
+
+
+def pattern_bits(n: int, start: int = 0, stop: int | None = None) -> np.ndarray:
+    """The patterns start..stop of the 2^n (rows of n booleans, True: unit i loads plastically),
+    in the order of itertools.product((False, True), repeat=n)."""
+    codes = np.arange(start, 2 ** n if stop is None else stop)
+    return ((codes[:, None] >> np.arange(n - 1, -1, -1)) & 1).astype(bool)
+
+
 def consistent_solutions(n: int, solve, trial) -> list | None:
-    """The solutions of the 2^n patterns (a tuple of n booleans, True: contact i loads plastically)
-    that are consistent.  solve(pattern) returns the solution, or None where the pattern's system
-    is singular; trial(solution) the n cosines of each contact's elastic trial with the normal of
-    its surface (> 0: it leaves the surface; NaN: the pattern is not consistent whatever its
-    bits).  None where a pattern is singular or a trial lies within TRIAL_TOL of the surface: the
-    list would not be exact."""
+    """The solutions of the 2^n patterns of n units that are consistent, tried CHUNK at a time.
+    solve(patterns) takes rows of ``pattern_bits`` and returns their solutions as rows, NaN rows
+    where a pattern's system is singular; trial(solutions) the n cosines of each unit's elastic
+    trial with the normal of its surface, as rows (> 0: it leaves the surface; NaN: the pattern is
+    not consistent whatever its bits).  None where a pattern is singular or a trial lies within
+    TRIAL_TOL of the surface: the list would not be exact."""
     found = []
-    for pat in itertools.product((False, True), repeat=n):
-        x = solve(pat)
-        if x is None:
+    for start in range(0, 2 ** n, CHUNK):
+        pats = pattern_bits(n, start, min(2 ** n, start + CHUNK))
+        x = np.asarray(solve(pats), float)
+        if np.any(np.isnan(x)):
             return None
-        cos = trial(x)
-        if np.any(np.isnan(cos)):  # a unit of contacts with trials of both signs: not this pattern
-            continue
-        if np.any(np.abs(cos) <= TRIAL_TOL):
+        cos = np.asarray(trial(x), float).reshape(len(pats), n)
+        open_ = ~np.any(np.isnan(cos), axis=1)  # a unit with trials of both signs: not this pattern
+        if np.any(np.abs(cos[open_]) <= TRIAL_TOL):
             return None
-        if np.all((cos > 0.0) == np.asarray(pat, bool)):
-            found.append(x)
+        keep = open_ & np.all((cos > 0.0) == pats, axis=1)
+        found.extend(x[keep])
     return found
 
 
@@ -86,7 +96,7 @@ def count_consistent(n: int, solve, trial) -> int | None:
 
 
 def _solve_equilibrated(J: np.ndarray, rhs: np.ndarray) -> np.ndarray | None:
-    """x with J x = rhs, or None where J, its rows and then its columns scaled to a largest entry
+    """x with J x = rhs (a vector or columns), or None where J, its rows and then its columns scaled to a largest entry
     of 1 (its blocks are in different units), has a 1-norm condition number above COND_MAX."""
     import scipy.linalg  # here: the package does not import scipy.linalg (tests/test_blas_preload.py)
 
@@ -95,12 +105,16 @@ def _solve_equilibrated(J: np.ndarray, rhs: np.ndarray) -> np.ndarray | None:
     c = 1.0 / np.maximum(np.abs(A).max(axis=0), 1e-300)
     A *= c[None, :]
     try:
-        lu = scipy.linalg.lu_factor(A, check_finite=False)
+        with warnings.catch_warnings():  # an exactly zero pivot: the condition estimate below refuses it
+            warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+            lu = scipy.linalg.lu_factor(A, check_finite=False)
     except (ValueError, np.linalg.LinAlgError):
         return None
     rcond = scipy.linalg.lapack.dgecon(lu[0], np.abs(A).sum(axis=0).max(), norm="1")[0]
     if not rcond * COND_MAX > 1.0:
         return None
+    if rhs.ndim == 2:
+        r, c = r[:, None], c[:, None]
     return c * scipy.linalg.lu_solve(lu, r * rhs, check_finite=False)
 
 
@@ -167,29 +181,29 @@ def patterns(material, state, control: Control, grouped: bool = False) -> Patter
     n3 = s.n3
     rhs = np.zeros(s.J.shape[0])
     rhs[n3 + 6:] = control.b
-
+    s.linearize(x0._replace(contacts=x0.contacts._replace(K=Ke)))
+    solve = _pattern_solver(s.J, rhs, on, units, Ke, Kp)
     pos = {int(i): k for k, i in enumerate(on)}  # contact -> its row in normal
     unit_rows = [np.array([pos[int(i)] for i in u]) for u in units]
 
-    def solve(pat):
-        K = Ke.copy()
-        for u, b in zip(units, pat):
-            if b:
-                K[u] = Kp[u]
-        s.linearize(x0._replace(contacts=x0.contacts._replace(K=K)))
-        return _solve_equilibrated(s.J, rhs)
+    Ke_on = Ke[on]
+    idx = (3 * on[:, None] + np.arange(3)).ravel()
+    normal /= np.linalg.norm(normal, axis=1)[:, None]
+    singles = all(len(u) == 1 for u in units)  # units in the order of on: each contact its own
 
     def trial(x):
-        """Each unit's cosine: the one of its contacts closest to the surface, with the sign they
-        share (NaN for a unit whose contacts disagree in sign: no bit of it is consistent)."""
-        dd = x[:n3].reshape(N, 3)
-        kd = np.einsum("aij,aj->ai", Ke[on], dd[on])
-        cos = np.einsum("ai,ai->a", normal, kd) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(kd, axis=1)
-                                                  + 1e-300)
-        out = np.empty(len(units))
+        """Each unit's cosine (rows of patterns): the one of its contacts closest to the surface,
+        with the sign they share (NaN for a unit whose contacts disagree in sign: no bit of it is
+        consistent)."""
+        kd = np.einsum("aij,paj->pai", Ke_on, x[:, idx].reshape(len(x), -1, 3))
+        cos = np.einsum("ai,pai->pa", normal, kd) / (np.sqrt(np.einsum("pai,pai->pa", kd, kd)) + 1e-300)
+        if singles:
+            return cos
+        out = np.empty((len(x), len(units)))
         for k, rows in enumerate(unit_rows):
-            c = cos[rows]
-            out[k] = c[np.argmin(np.abs(c))] if np.all(c > 0) or np.all(c < 0) else np.nan
+            c = cos[:, rows]
+            pick = c[np.arange(len(x)), np.argmin(np.abs(c), axis=1)]
+            out[:, k] = np.where(np.all(c > 0, axis=1) | np.all(c < 0, axis=1), pick, np.nan)
         return out
 
     found = consistent_solutions(len(units), solve, trial)
@@ -199,3 +213,83 @@ def patterns(material, state, control: Control, grouped: bool = False) -> Patter
     if len(found) == 1:
         out = out._replace(dd=found[0][:n3].reshape(N, 3).copy(), deps=found[0][n3 + 6:].copy())
     return out
+
+
+def _pattern_solver(J0: np.ndarray, rhs: np.ndarray, on: np.ndarray, units, Ke, Kp):
+    """solve(patterns) for the bordered system J0 (every contact elastic) with the right-hand side
+    rhs: the solutions (rows) of the patterns' systems, each unit of contacts on the surface
+    (``on``) with its plastic tangent Kp where its bit is set, a NaN row where that system is
+    singular (its equilibrated 1-norm condition number above COND_MAX).
+
+    The patterns change only the 3 x 3 diagonal blocks of J0 of the n contacts on the surface.
+    The other unknowns (the contacts inside their surface, the stress, the strain) are condensed
+    out once: with J0 = [[A, B], [C, D]], A the blocks of the contacts on the surface, each pattern
+    solves its Schur complement A_pattern - B D^-1 C, of 3n unknowns.  Its determinant is
+    det J / det D, so with D well conditioned (to COND_MAX; else each pattern is solved whole) a
+    pattern's system is singular where its Schur complement is."""
+    n, m = on.size, J0.shape[0]
+    if n == 0:  # one pattern, the elastic one
+        x = _solve_equilibrated(J0, rhs)
+        x = np.full(m, np.nan) if x is None else x
+        return lambda pats: np.tile(x, (len(pats), 1))
+    idx = (3 * on[:, None] + np.arange(3)).ravel()
+    rest = np.setdiff1d(np.arange(m), idx)
+    pos = {int(i): k for k, i in enumerate(on)}  # contact -> its block among those on the surface
+    unit_of = np.empty(n, int)  # the unit of each contact on the surface
+    for k, u in enumerate(units):
+        unit_of[[pos[int(i)] for i in u]] = k
+    Ae, Ap = Ke[on], Kp[on]
+
+    def blocks(pats):  # (P, n, 3, 3): each contact's block under each pattern
+        return np.where(pats[:, unit_of, None, None], Ap[None], Ae[None])
+
+    B, C, D = J0[np.ix_(idx, rest)], J0[np.ix_(rest, idx)], J0[np.ix_(rest, rest)]
+    Dinv = _solve_equilibrated(D, np.column_stack([C, rhs[rest]]))
+    if Dinv is None:
+        def whole(pats):
+            out = np.empty((len(pats), m))
+            for p, K in enumerate(blocks(pats)):
+                J = J0.copy()
+                for j in range(n):
+                    J[np.ix_(idx[3 * j:3 * j + 3], idx[3 * j:3 * j + 3])] = K[j]
+                x = _solve_equilibrated(J, rhs)
+                out[p] = np.nan if x is None else x
+            return out
+        return whole
+    H, h = Dinv[:, :-1], Dinv[:, -1]  # D^-1 C and D^-1 rhs_rest
+    S0 = -B @ H
+    g = rhs[idx] - B @ h
+    bi = (3 * np.arange(n)[:, None, None] + np.arange(3)[None, :, None] + np.zeros(3, int)).ravel()
+    bj = (3 * np.arange(n)[:, None, None] + np.zeros((1, 3, 1), int) + np.arange(3)).ravel()
+
+    def solve(pats):
+        S = np.repeat(S0[None], len(pats), axis=0)
+        S[:, bi, bj] += blocks(pats).reshape(len(pats), -1)
+        y = _solve_equilibrated_many(S, g)
+        x = np.empty((len(pats), m))
+        x[:, idx] = y
+        x[:, rest] = h[None] - y @ H.T
+        return x
+    return solve
+
+
+def _solve_equilibrated_many(A: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """y (rows) with A[p] y[p] = g for a stack of square systems, each scaled as in
+    ``_solve_equilibrated``; a NaN row where its 1-norm condition number (exact, by the inverse)
+    is above COND_MAX."""
+    r = 1.0 / np.maximum(np.abs(A).max(axis=2), 1e-300)
+    A = A * r[:, :, None]
+    c = 1.0 / np.maximum(np.abs(A).max(axis=1), 1e-300)
+    A *= c[:, None, :]
+    try:
+        inv = np.linalg.inv(A)
+    except np.linalg.LinAlgError:  # one of them exactly singular: each on its own
+        out = np.empty((A.shape[0], A.shape[1]))
+        for p in range(A.shape[0]):
+            y = _solve_equilibrated(A[p], r[p] * g)
+            out[p] = np.nan if y is None else c[p] * y
+        return out
+    cond = np.abs(A).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
+    y = c * np.einsum("pij,pj->pi", inv, r * g)
+    y[~(cond < COND_MAX)] = np.nan
+    return y
