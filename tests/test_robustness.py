@@ -5,6 +5,9 @@ N/V at the end of the increment (the default) they need no rollback; with N/V la
 choice) the rollback of the driver is what carries them past the peak."""
 
 import copy
+import multiprocessing
+import sys
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -92,11 +95,14 @@ def test_small_sweep_never_crashes_or_gives_nan():
     """The robustness sweep (benchmarks/robustness_sweep.py) on 32 parameter sets of its
     Karlsruhe design (the calibration's bounds), every path: no NaN in any CSV column, no
     crash, and every run that does not complete ends with a located reason (step, kind,
-    strain, state).  The failure rate itself is the sweep's report (docs/robustness.md)."""
+    strain, state).  The failure rate itself is the sweep's report (docs/robustness.md).  The sets
+    run on two processes, as the sweep's --workers 2 does (CI has two cores)."""
     rs = _sweep_module()
     jobs = [j for j in rs.design(64, "kn_over_fn", 2026) if j[0] == "karlsruhe"]
     assert len(jobs) == 32
-    rows = [r for dname, i, par in jobs for r in rs.run_set(("kn_over_fn", dname, i, par, {}, {}))]
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
+        done = pool.map(rs.run_set, [("kn_over_fn", dname, i, par, {}, {}) for dname, i, par in jobs])
+        rows = [r for rows_of_set in done for r in rows_of_set]
     assert len(rows) == 32 * len(rs._paths(lambda p: 1.0))
     assert sum(int(r["nan"]) for r in rows) == 0
     assert not [r for r in rows if r["status"] in ("crashed", "refused")]
@@ -138,6 +144,7 @@ def _sweep_module():
     spec = importlib.util.spec_from_file_location(
         "robustness_sweep", Path(__file__).resolve().parent.parent / "benchmarks" / "robustness_sweep.py")
     rs = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = rs  # its functions pickled by name for the (forked) worker processes
     spec.loader.exec_module(rs)
     return rs
 
