@@ -22,6 +22,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+import granlab  # noqa: E402,F401  (before numpy: its BLAS single-threaded, as under the CLI)
 import numpy as np  # noqa: E402
 
 import bench  # noqa: E402

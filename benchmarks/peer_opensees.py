@@ -31,11 +31,11 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
+import granlab  # noqa: E402,F401  (before numpy: its BLAS single-threaded, as under the CLI)
+import numpy as np  # noqa: E402
 
 # Dafalias & Manzari (2004), Toyoura sand; kPa
 TOYOURA = dict(G0=125.0, nu=0.05, e_init=0.735, Mc=1.25, c=0.712, lambda_c=0.019, e0=0.934, ksi=0.7,

@@ -43,12 +43,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-import pandas as pd
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+import granlab  # noqa: E402,F401  (before numpy: its BLAS single-threaded, as under the CLI)
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
 from granlab import config as C  # noqa: E402
 from granlab.driver import run_test  # noqa: E402

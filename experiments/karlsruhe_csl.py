@@ -9,6 +9,7 @@ Karlsruhe drained tests (mean e and p over eps_a >= 20 %).  Prints the fitted co
 import sys
 from pathlib import Path
 
+import granlab  # noqa: F401  (before numpy: its BLAS single-threaded, as under the CLI)
 import numpy as np
 from scipy.optimize import least_squares
 

@@ -28,12 +28,12 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-import pandas as pd
-from scipy.optimize import least_squares
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+import granlab  # noqa: E402,F401  (before numpy: its BLAS single-threaded, as under the CLI)
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from scipy.optimize import least_squares  # noqa: E402
 
 from granlab import config as C  # noqa: E402
 from granlab.driver import run_test  # noqa: E402

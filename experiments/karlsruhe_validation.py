@@ -21,10 +21,10 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import pandas as pd
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+import granlab  # noqa: E402,F401  (before numpy: its BLAS single-threaded, as under the CLI)
+import pandas as pd  # noqa: E402
 
 from granlab import config as C  # noqa: E402
 from granlab.programme import run_programme  # noqa: E402
