@@ -64,17 +64,18 @@ def test_a_trial_on_the_surface_or_a_singular_pattern_proves_nothing():
     assert rate.count_consistent(1, lambda pats: np.full((len(pats), 1), np.nan), lambda d: np.ones_like(d)) is None
 
 
-@pytest.mark.parametrize("n", [3, 9])
-def test_every_pattern_is_tried_once(n):
+@pytest.mark.parametrize("n, chunk", [(3, rate.CHUNK), (9, rate.CHUNK), (9, 7)])
+def test_every_pattern_is_tried_once(n, chunk):
     """Every one of the 2^n patterns reaches solve exactly once, in chunks (n = 9: 512 patterns,
-    two chunks), and the one consistent pattern is found."""
+    two chunks of the default size, or 74 of 7, the last short), and the one consistent pattern
+    is found."""
     seen = []
     want = np.array([0.5, -0.5] * n)[:n]
 
     def solve(pats):
         seen.extend(map(tuple, pats))
         return np.tile(want, (len(pats), 1))  # one solution whatever the pattern: only its own signs keep it
-    found = rate.consistent_solutions(n, solve, lambda d: d)
+    found = rate.consistent_solutions(n, solve, lambda d: d, chunk)
     assert len(found) == 1 and np.array_equal(found[0], want)
     assert sorted(seen) == sorted(itertools.product((False, True), repeat=n))
 
@@ -199,3 +200,26 @@ def test_a_pattern_whose_system_is_singular_has_no_solution(row):
     solve = rate._pattern_solver(J0, rhs, on, [np.array([0]), np.array([3])], Ke, Kp)
     singular = np.isnan(solve(rate.pattern_bits(2))).any(axis=1)
     assert singular.tolist() == [False, True, False, True]  # (F, F), (F, T), (T, F), (T, T)
+
+
+def test_large_schur_complements_are_solved_one_by_one_with_the_same_result(monkeypatch):
+    """Above STACK_MAX unknowns (here 40 contacts on the surface in 4 groups: 120) each pattern's
+    Schur complement is solved by its own LU instead of the stacked inverses; both give numpy's
+    dense solve of the whole system."""
+    rng = np.random.default_rng(5)
+    N, on = 40, np.arange(40)
+    J0, rhs, Ke, Kp = _bordered(rng, N, on)
+    units = [on[i::4] for i in range(4)]
+    pats = rate.pattern_bits(4)
+    assert 3 * on.size > rate.STACK_MAX
+    one_by_one = rate._pattern_solver(J0, rhs, on, units, Ke, Kp)(pats)
+    monkeypatch.setattr(rate, "STACK_MAX", 10 ** 6)
+    stacked = rate._pattern_solver(J0, rhs, on, units, Ke, Kp)(pats)
+    for pat, a, b in zip(pats, one_by_one, stacked):
+        J = J0.copy()
+        for u, bit in zip(units, pat):
+            for i in u:
+                J[3 * i:3 * i + 3, 3 * i:3 * i + 3] = Kp[i] if bit else Ke[i]
+        x = np.linalg.solve(J, rhs)
+        assert np.allclose(a, x, rtol=1e-9, atol=1e-12 * np.abs(x).max())
+        assert np.allclose(b, x, rtol=1e-9, atol=1e-12 * np.abs(x).max())

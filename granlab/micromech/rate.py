@@ -57,7 +57,9 @@ class Patterns(NamedTuple):
     complete: bool = True  # every pattern of the contacts tried (else: only those of their groups)
 
 
-CHUNK = 256  # patterns solved together
+CHUNK = 256  # patterns solved together, at the most
+CHUNK_ENTRIES = 4_000_000  # and at most this many entries of their stacked systems (32 MB)
+STACK_MAX = 96  # Schur complements up to this size are inverted as a stack; larger ones by an LU each
 
 
 def pattern_bits(n: int, start: int = 0, stop: int | None = None) -> np.ndarray:
@@ -67,16 +69,16 @@ def pattern_bits(n: int, start: int = 0, stop: int | None = None) -> np.ndarray:
     return ((codes[:, None] >> np.arange(n - 1, -1, -1)) & 1).astype(bool)
 
 
-def consistent_solutions(n: int, solve, trial) -> list | None:
-    """The solutions of the 2^n patterns of n units that are consistent, tried CHUNK at a time.
+def consistent_solutions(n: int, solve, trial, chunk: int = CHUNK) -> list | None:
+    """The solutions of the 2^n patterns of n units that are consistent, tried chunk at a time.
     solve(patterns) takes rows of ``pattern_bits`` and returns their solutions as rows, NaN rows
     where a pattern's system is singular; trial(solutions) the n cosines of each unit's elastic
     trial with the normal of its surface, as rows (> 0: it leaves the surface; NaN: the pattern is
     not consistent whatever its bits).  None where a pattern is singular or a trial lies within
     TRIAL_TOL of the surface: the list would not be exact."""
     found = []
-    for start in range(0, 2 ** n, CHUNK):
-        pats = pattern_bits(n, start, min(2 ** n, start + CHUNK))
+    for start in range(0, 2 ** n, chunk):
+        pats = pattern_bits(n, start, min(2 ** n, start + chunk))
         x = np.asarray(solve(pats), float)
         if np.any(np.isnan(x)):
             return None
@@ -206,7 +208,8 @@ def patterns(material, state, control: Control, grouped: bool = False) -> Patter
             out[:, k] = np.where(np.all(c > 0, axis=1) | np.all(c < 0, axis=1), pick, np.nan)
         return out
 
-    found = consistent_solutions(len(units), solve, trial)
+    chunk = max(1, min(CHUNK, CHUNK_ENTRIES // (3 * on.size) ** 2 if on.size else CHUNK))
+    found = consistent_solutions(len(units), solve, trial, chunk)
     if found is None:
         return None
     out = Patterns(int(on.size), 2 ** len(units), len(found), complete=len(units) == on.size)
@@ -265,7 +268,10 @@ def _pattern_solver(J0: np.ndarray, rhs: np.ndarray, on: np.ndarray, units, Ke, 
     def solve(pats):
         S = np.repeat(S0[None], len(pats), axis=0)
         S[:, bi, bj] += blocks(pats).reshape(len(pats), -1)
-        y = _solve_equilibrated_many(S, g)
+        if 3 * n <= STACK_MAX:
+            y = _solve_equilibrated_many(S, g)
+        else:  # large systems: an LU each (a third of an inverse's work)
+            y = np.array([np.full(3 * n, np.nan) if (v := _solve_equilibrated(A, g)) is None else v for A in S])
         x = np.empty((len(pats), m))
         x[:, idx] = y
         x[:, rest] = h[None] - y @ H.T
