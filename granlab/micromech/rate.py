@@ -97,15 +97,22 @@ def count_consistent(n: int, solve, trial) -> int | None:
     return None if found is None else len(found)
 
 
+def _equilibrated(J: np.ndarray):
+    """(A, r, c): J (or a stack of them, on its last two axes) with its rows and then its columns
+    scaled to a largest entry of 1 (its blocks are in different units), A = diag(r) J diag(c)."""
+    r = 1.0 / np.maximum(np.abs(J).max(axis=-1), 1e-300)
+    A = J * r[..., :, None]
+    c = 1.0 / np.maximum(np.abs(A).max(axis=-2), 1e-300)
+    A *= c[..., None, :]
+    return A, r, c
+
+
 def _solve_equilibrated(J: np.ndarray, rhs: np.ndarray) -> np.ndarray | None:
     """x with J x = rhs (a vector or columns), or None where J, its rows and then its columns scaled to a largest entry
     of 1 (its blocks are in different units), has a 1-norm condition number above COND_MAX."""
     import scipy.linalg  # here: the package does not import scipy.linalg (tests/test_blas_preload.py)
 
-    r = 1.0 / np.maximum(np.abs(J).max(axis=1), 1e-300)
-    A = J * r[:, None]
-    c = 1.0 / np.maximum(np.abs(A).max(axis=0), 1e-300)
-    A *= c[None, :]
+    A, r, c = _equilibrated(J)
     try:
         with warnings.catch_warnings():  # an exactly zero pivot: the condition estimate below refuses it
             warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
@@ -283,10 +290,7 @@ def _solve_equilibrated_many(A: np.ndarray, g: np.ndarray) -> np.ndarray:
     """y (rows) with A[p] y[p] = g for a stack of square systems, each scaled as in
     ``_solve_equilibrated``; a NaN row where its 1-norm condition number (exact, by the inverse)
     is above COND_MAX."""
-    r = 1.0 / np.maximum(np.abs(A).max(axis=2), 1e-300)
-    A = A * r[:, :, None]
-    c = 1.0 / np.maximum(np.abs(A).max(axis=1), 1e-300)
-    A *= c[:, None, :]
+    A, r, c = _equilibrated(A)
     try:
         inv = np.linalg.inv(A)
     except np.linalg.LinAlgError:  # one of them exactly singular: each on its own
