@@ -275,11 +275,25 @@ def report(rows: list[dict], command: str) -> str:
             lab = f"**{pname}**" if pname == "all" else pname
             lines.append(f"| {scale} | {lab} | {len(rr)} | {nf} | {100 * nf / len(rr):.2f} % | {nm} | "
                          f"{100 * (nf - nm) / len(rr):.2f} % | {nan} | {t:.3f} |")
+    designed = {id(r): state_as_designed(r) for r in rows}
+
+    def rate(rr: list[dict], solver: bool = False) -> str:
+        n = sum(r["status"] not in ok and not (solver and model_limit(r["reason"])) for r in rr)
+        return f"{n} of {len(rr)} ({100 * n / len(rr):.2f} %)" if rr else "–"
+
+    lines += ["", "Per hardening scale: every stop, the solver's stops alone, and every stop among the runs at",
+              "the designed e0, at a clipped e0 and of the Karlsruhe design (the calibration's bounds):", "",
+              "| hardening scale | stops | solver stops | stops at the designed e0 | stops at a clipped e0 "
+              "| stops of the Karlsruhe design |", "|---|---|---|---|---|---|"]
+    for scale in sorted({r["scale"] for r in rows}):
+        rr = [r for r in rows if r["scale"] == scale]
+        lines.append(f"| {scale} | {rate(rr)} | {rate(rr, solver=True)} | "
+                     f"{rate([r for r in rr if designed[id(r)]])} | {rate([r for r in rr if not designed[id(r)]])} | "
+                     f"{rate([r for r in rr if r['design'] == 'karlsruhe'])} |")
     lines += ["", "By design, and by whether a run starts at its path's designed e0 / e_c(p0) or at a void",
               f"ratio clipped to {E0_RANGE[0]}-{E0_RANGE[1]} (a set whose critical state line lies outside that range):", "",
               "| hardening scale | design | runs | failed | failure rate | runs at the designed e0 | failed there "
               "| runs at a clipped e0 | failed there |", "|---|---|---|---|---|---|---|---|---|"]
-    designed = {id(r): state_as_designed(r) for r in rows}
     for scale in sorted({r["scale"] for r in rows}):
         for dname in sorted({r["design"] for r in rows}):
             rr = [r for r in rows if r["scale"] == scale and r["design"] == dname]

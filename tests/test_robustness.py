@@ -188,3 +188,29 @@ def test_the_sweep_names_the_runs_whose_e0_it_clipped():
         row = {"path": "undrained_compression_p200", "params": yaml.safe_dump(par)}
         assert rs.state_as_designed(row) is designed
     assert rs._paths(rs.critical_void_ratio(below))["undrained_compression_p200"][0]["e0"] == 0.35
+
+
+def test_the_sweep_report_counts_stops_per_scale():
+    """The report's per-scale table, against counts made by hand on six rows: a solver stop and a
+    model limit (a snap-back) at the designed e0 of the Karlsruhe design, a model limit at a
+    clipped e0 of the Hostun design, a liquefied run (an outcome, not a stop) and two completed."""
+    rs = _sweep_module()
+    inside = yaml.safe_dump({"e_ref": 0.93, "lambda": 0.49, "xi": 0.2, "p_ref_kPa": 100})
+    below = yaml.safe_dump({"e_ref": 0.5, "lambda": 1.063825530805061, "xi": 0.17038545128597757,
+                            "p_ref_kPa": 100})
+    base = {"scale": "none", "path": "undrained_compression_p200", "wall_s": "0.1", "increments": "10",
+            "rollbacks": "0", "nan": "0", "reason_class": ""}
+    rows = [dict(base, design="karlsruhe", set="0", params=inside, status="failed",
+                 reason="step 1 (triaxial) stopped at eps_a = 0.01: material point: no descent"),
+            dict(base, design="karlsruhe", set="1", params=inside, status="failed",
+                 reason="step 1 (triaxial) stopped: a snap-back of the equilibrium path: it runs back"),
+            dict(base, design="hostun", set="2", params=below, status="failed",
+                 reason="step 1 (triaxial) stopped: a snap-back of the equilibrium path: it runs back"),
+            dict(base, design="karlsruhe", set="3", params=inside, status="liquefied", reason="p fell below 1 kPa"),
+            dict(base, design="karlsruhe", set="4", params=inside, status="completed", reason=""),
+            dict(base, design="hostun", set="5", params=below, status="completed", reason="")]
+    text = rs.report(rows, "test")
+    line = next(s for s in text.splitlines() if s.startswith("| none | 3 of 6"))
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert cells == ["none", "3 of 6 (50.00 %)", "1 of 6 (16.67 %)", "2 of 4 (50.00 %)", "1 of 2 (50.00 %)",
+                     "2 of 4 (50.00 %)"]
