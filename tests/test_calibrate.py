@@ -325,6 +325,19 @@ def test_karlsruhe_calibration_config():
     assert {p.name: p.scale for p in prob.params}["kn0_N_per_mm"] == "log"
 
 
+def test_best_sand_names_the_start_relative_to_the_working_directory(tmp_path, monkeypatch):
+    """The starting sand's path that best_sand.yaml records: relative to the working directory
+    where the sand lies below it, so that a committed result names no machine's absolute path;
+    as found where it does not."""
+    monkeypatch.chdir(REPO)
+    prob = load_calibration(Path("configs") / "calibrate_karlsruhe.yaml")
+    assert prob.sand_path == str(Path("configs") / "sands" / "karlsruhe_fine_sand.yaml")
+    monkeypatch.chdir(tmp_path)
+    prob = load_calibration(REPO / "configs" / "calibrate_karlsruhe.yaml")
+    assert Path(prob.sand_path).is_absolute() and Path(prob.sand_path).samefile(
+        REPO / "configs" / "sands" / "karlsruhe_fine_sand.yaml")
+
+
 def test_failure_summary_counts_reasons_without_numbers():
     from granlab.calibrate.engine import failure_summary
     hist = [{"status": "ok", "reason": ""}] * 6 + [

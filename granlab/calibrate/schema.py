@@ -171,19 +171,28 @@ def _run_config(spec: CalibrationConfig, src: str, base_dir: Path) -> tuple[C.Co
         raise C.ConfigError(f"{src}: run_config: {exc}") from None
 
 
+def _shown(path: Path) -> str:
+    """A path as the outputs name it: relative to the working directory where it lies below it (no
+    machine's absolute path in a best_sand.yaml meant to be committed), else as it is."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def _starting_sand(spec: CalibrationConfig, src: str, base_dir: Path, run_cfg: C.Config,
                    rc_path: Path) -> tuple[dict, str]:
     """(the starting sand as written, where it comes from): the calibration's sand, else the run config's."""
     if spec.sand is None:
         return (run_cfg.sand.model_dump(mode="json", by_alias=True, exclude_unset=True),
-                f"{rc_path} (sand of the run config)")
+                f"{_shown(rc_path)} (sand of the run config)")
     try:
         sp = C.find_sand(spec.sand, base_dir)
     except FileNotFoundError as exc:
         raise C.ConfigError(f"{src}: sand: {exc}") from None
     sand_data = C._read_yaml(sp)
     C.load_sand(sp)  # one-line errors of the sand file itself
-    return sand_data, str(sp)
+    return sand_data, _shown(sp)
 
 
 def _free_parameter(name: str, ps: ParameterSpec, src: str, sand_values: dict, sand_path: str,
