@@ -1,7 +1,7 @@
 name: Karlsruhe fine sand (start of the study, hardening_scale kn_over_fn+reversal)
   (calibrated), rescaled to hardening_scale m_kr_over_fn+reversal
-source: 'granlab calibrate /work/main/docs/hardening_scale/karlsruhe/kn_over_fn+reversal/calibrate.yaml:
-  CMA-ES from /work/main/docs/hardening_scale/karlsruhe/kn_over_fn+reversal/start_sand.yaml,
+source: 'granlab calibrate docs/hardening_scale/karlsruhe/kn_over_fn+reversal/calibrate.yaml:
+  CMA-ES from docs/hardening_scale/karlsruhe/kn_over_fn+reversal/start_sand.yaml,
   objective mean_nrmse = 0.0874423 on TMD2, TMD5, TMD7, TMD10, TMD17, TMD20, TMD22,
   TMD25'
 parameters:

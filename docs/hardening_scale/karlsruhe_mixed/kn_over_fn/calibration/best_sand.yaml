@@ -1,5 +1,5 @@
 # Karlsruhe fine sand (start of the study, hardening_scale kn_over_fn) (calibrated): obtained by granlab 0.1.0 calibrate docs/hardening_scale/karlsruhe_mixed/kn_over_fn/calibrate.yaml
-# started from /work/main/docs/hardening_scale/karlsruhe_mixed/kn_over_fn/start_sand.yaml (kn0_N_per_mm = 44.9, phi_c_deg = 31.3, e_ref = 0.986, lambda = 0.0398, xi = 0.5, n_b = 1.31, n_d = 2.58, A_d = 0.66, h = 0.1);
+# started from docs/hardening_scale/karlsruhe_mixed/kn_over_fn/start_sand.yaml (kn0_N_per_mm = 44.9, phi_c_deg = 31.3, e_ref = 0.986, lambda = 0.0398, xi = 0.5, n_b = 1.31, n_d = 2.58, A_d = 0.66, h = 0.1);
 # freed: kn0_N_per_mm in [5, 1000] (log), phi_c_deg in [26, 38] (linear), e_ref in [0.9, 1.3] (linear), lambda in [0.005, 0.5] (log), xi in [0.1, 1] (linear), n_b in [0.1, 5] (linear), n_d in [0.2, 8] (linear), A_d in [0.05, 5] (log), h in [0.002, 20] (log);
 # best: kn0_N_per_mm = 9.68118, phi_c_deg = 31.3178, e_ref = 0.989902, lambda = 0.0410397, xi = 0.114431, n_b = 1.31175, n_d = 4.34297, A_d = 0.480394, h = 0.384616; objective (mean_nrmse, curves q_kPa: 1, eps_v: 1; undrained q_kPa: 1, p_kPa: 1) = 0.112669
 # at generation 28, candidate 8; 360 evaluations in 30 generations, budget of 360 evaluations reached
@@ -7,7 +7,7 @@
 # numerics of the calibration: rule bazant_oh_37, d_eps 0.005
 name: Karlsruhe fine sand (start of the study, hardening_scale kn_over_fn) (calibrated)
 source: 'granlab calibrate docs/hardening_scale/karlsruhe_mixed/kn_over_fn/calibrate.yaml:
-  CMA-ES from /work/main/docs/hardening_scale/karlsruhe_mixed/kn_over_fn/start_sand.yaml,
+  CMA-ES from docs/hardening_scale/karlsruhe_mixed/kn_over_fn/start_sand.yaml,
   objective mean_nrmse = 0.112669 on TMD2, TMD5, TMD7, TMD10, TMD17, TMD20, TMD22,
   TMD25, TMU3'
 parameters:
