@@ -278,7 +278,7 @@ def calibrate(d: Path, cfg: Path, budget: int, workers: int) -> None:
             return
     cmd = granlab_cmd() + ["calibrate", str(cfg), "--out", str(res), "--workers", str(workers),
                            "--budget", str(budget)]
-    if (res / "checkpoint.pkl").exists():
+    if (res / "checkpoint.json").exists():
         cmd.append("--resume")
     log(" ".join(cmd))
     subprocess.run(cmd, check=False, env=env(), cwd=ROOT)

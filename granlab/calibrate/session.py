@@ -61,6 +61,8 @@ def calibrate(config: str | Path, out: str | Path | None = None, workers: int = 
         state = E.load_checkpoint(problem, out)
         log(f"resuming {out / E.CHECKPOINT}: {state.evaluations} evaluations in {state.generation} generations")
     else:
+        if (out / E.LEGACY_CHECKPOINT).exists() and not (out / E.CHECKPOINT).exists():
+            raise E.old_checkpoint_error(out)
         if (out / E.CHECKPOINT).exists():
             raise E.CheckpointError(f"{out / E.CHECKPOINT}: a calibration checkpoint is already there; pass --resume "
                                     f"to continue it, or choose another --out")

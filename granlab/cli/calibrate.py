@@ -33,7 +33,7 @@ def calibrate(
     scheduler: Optional[str] = typer.Option(None, "--scheduler",
                                             help="Dask distributed scheduler address, e.g. tcp://host:8786 "
                                                  "(needs granlab[distributed])."),
-    resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.pkl."),
+    resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
     budget: Optional[int] = typer.Option(None, "--budget", help="Evaluations in all (overrides optimizer.budget)."),
 ):
     """Identify sand parameters by CMA-ES against the experiments of a run config's tests.
@@ -41,13 +41,15 @@ def calibrate(
     Writes best_sand.yaml, history.csv, generations.csv, best_sets.csv, convergence.png and
     best_fit/ (run files and figures) into OUT; a checkpoint after every generation. Exit code
     0 when done, 2 for bad input, 130 when interrupted (the checkpoint is kept)."""
-    from ..calibrate.engine import CHECKPOINT
+    from ..calibrate.engine import CHECKPOINT, LEGACY_CHECKPOINT, old_checkpoint_error
     from ..calibrate.session import Interrupted, calibrate as run_calibration
     from ..io import check_out_dir
 
     _check_options(workers, budget, scheduler)
     out_dir = out if out is not None else Path("outputs") / config.stem
     check_out_dir(out_dir)
+    if resume and not (out_dir / CHECKPOINT).exists() and (out_dir / LEGACY_CHECKPOINT).exists():
+        raise old_checkpoint_error(out_dir)
     if resume and not (out_dir / CHECKPOINT).is_file():
         raise InputError(f"--resume: no checkpoint {out_dir / CHECKPOINT} to continue; allowed: the --out of an "
                          f"earlier calibration (or leave out --resume to start one)")
