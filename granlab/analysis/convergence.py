@@ -32,6 +32,7 @@ import pandas as pd
 
 from .. import config as C
 from ..driver import run_test
+from ..errors import SimulationFailure
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,10 @@ class Sweep:
     reference_rule: str = "lebedev_23"
     reference_d_eps: float = 6.25e-5
     repeats: int = 1
+
+    def __post_init__(self):
+        if self.repeats < 1:  # a median of no runs
+            raise ValueError(f"repeats: {self.repeats}; allowed: 1 or more")
 
 
 def _with_numerics(cfg: C.Config, test: C.TestConfig, **num) -> tuple[C.Config, C.TestConfig]:
@@ -131,7 +136,8 @@ def study(cfg: C.Config, sweep: Sweep, log=print) -> tuple[pd.DataFrame, dict]:
         tight = dict(rule=sweep.reference_rule, step_control="fixed", equilibrium_tol=1e-11, control_tol=1e-9)
         ref, fine, t_ref, check = _reference(cfg, test, sweep.reference_d_eps, tight)
         if ref is None:
-            raise RuntimeError(f"{test.name}: the reference did not complete: {fine.reason}")
+            raise SimulationFailure(f"{test.name}: the reference ({sweep.reference_rule}, d_eps "
+                                    f"{sweep.reference_d_eps:g}) did not complete: {fine.reason}")
         refs[test.name] = dict(rule=sweep.reference_rule, d_eps=sweep.reference_d_eps, time_s=t_ref,
                                extrapolated=ref is not fine, fine_run_error=check)
         # per rule, a reference of the same rule: the error of a setting against it is the
