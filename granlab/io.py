@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -15,7 +16,7 @@ import numpy as np
 from . import __version__
 from . import config as C
 from .driver.run import Result
-from .errors import GranlabError
+from .errors import EXIT_SIM_FAILED, GranlabError
 
 CONVENTION = ("compression positive; strains dimensionless (0.01 = 1 %), totals from the test start; "
               "axis 1 = axial; q = sigma_1 - (sigma_2 + sigma_3)/2 direction-signed sqrt(3 J2) "
@@ -39,7 +40,9 @@ FLOAT_FORMAT = "%.10g"
 
 def summarize(res: Result) -> dict:
     """A test's entry of summary.json: status, run time [s], increments, cutbacks, and the peak and final
-    state (stresses [kPa], strains [-]); NaN becomes None."""
+    state (stresses [kPa], strains [-]); with a cyclic step's onset block, N_L, its criterion, the N of the
+    flow instability and at the step's end, of the run and of its measurement (granlab.cyclic); NaN
+    becomes None."""
     out = dict(name=res.name, status=res.status, reason=res.reason, run_time_s=round(res.run_time_s, 4),
                increments=res.meta.get("increments", 0), cutbacks=res.meta.get("cutbacks", 0))
     if res.notes:
@@ -56,6 +59,10 @@ def summarize(res: Result) -> dict:
             out["final_u_kPa"] = float(last["u_kPa"])
         if "cycle" in res.columns:
             out["cycles_started"] = int(max(r["cycle"] for r in res.rows))
+        if res.meta.get("onset"):
+            from .cyclic import summary as onset_summary
+
+            out.update(onset_summary(res))
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
 
 
@@ -107,14 +114,72 @@ class OutputError(GranlabError, ValueError):
     """An output folder that cannot be used; ``str(err)`` is one line."""
 
 
+class DiskFullError(OutputError):
+    """The disk (or the quota, or the file-size limit) ran out while a command wrote its folder: what
+    it had written is taken away, the earlier complete folder stays.  Exit 1: the input was good."""
+
+    exit_code = EXIT_SIM_FAILED
+
+
 LOCK_NAME = ".granlab.lock"
 STAGE_PREFIX = ".granlab-run-"
+_FULL = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG)
+
+
+def _existing_part(out: Path) -> Path:
+    anc = Path(out)
+    while not anc.exists() and anc.parent != anc:
+        anc = anc.parent
+    return anc
+
+
+def write_error(exc: OSError, out: Path, option: str = "--out") -> OutputError:
+    """The one-line error of an OSError met while writing into ``out``: a full disk (DiskFullError, with
+    the bytes free) or any other reason the folder cannot be written."""
+    where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+    if exc.errno in _FULL:
+        try:
+            free = f"{shutil.disk_usage(_existing_part(out)).free} bytes free there"
+        except OSError:
+            free = "free space unknown"
+        return DiskFullError(f"{option}: cannot write in {out}: {exc.strerror}{where}, {free}; nothing of this "
+                             f"command was kept (an earlier complete folder is left as it was); allowed: a "
+                             f"folder on a disk with room")
+    return OutputError(f"{option}: cannot write in {out}: {exc.strerror or exc}{where}; allowed: a folder you may "
+                       f"write in")
+
+
+def _check_names(out: Path, option: str) -> None:
+    """Refuse a path with a name longer than the file system allows, before any call that would fail on it."""
+    anc = _existing_part_names(out)
+    try:
+        limit = os.pathconf(anc, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    for part in Path(out).parts:
+        if len(os.fsencode(part)) > limit:
+            raise OutputError(f"{option}: the name {part[:24]}... in the path has {len(os.fsencode(part))} bytes; "
+                              f"allowed: names of at most {limit} bytes")
+    if len(os.fsencode(str(out))) > 4000:
+        raise OutputError(f"{option}: the path has {len(os.fsencode(str(out)))} bytes; allowed: at most 4000")
+
+
+def _existing_part_names(out: Path) -> Path:
+    """The longest leading part of ``out`` that exists, looking only at names the system can take."""
+    anc = Path(".") if not Path(out).is_absolute() else Path("/")
+    for part in Path(out).parts[1 if Path(out).is_absolute() else 0:]:
+        nxt = anc / part
+        if len(os.fsencode(part)) > 255 or not os.path.isdir(nxt):
+            break
+        anc = nxt
+    return anc
 
 
 def check_out_dir(out: Path, option: str = "--out") -> None:
     """Refuse, before anything is written, an output folder that cannot be created or written:
-    an existing file, a path under a file, a folder the user may not write in."""
+    a name too long, an existing file, a path under a file, a folder the user may not write in."""
     out = Path(out)
+    _check_names(out, option)
     if out.exists() and not out.is_dir():
         raise OutputError(f"{option}: {out} is a file, not a folder; allowed: a folder (new or existing)")
     anc = out
@@ -166,42 +231,70 @@ def remove_if_empty(top: Path | None, out: Path) -> None:
 
 
 @contextmanager
-def staged_output(out: Path, option: str = "--out"):
-    """One folder holds one run.  Takes a lock on ``out`` (a second run into the same folder while this
-    one is going is refused with an OutputError), yields a fresh staging folder inside it and, when the
-    block ends without an exception, moves the staged files into ``out``: summary.json last, after the
-    CSVs of tests of the previous run that this one did not write are removed.  On an exception nothing
-    is published and a folder this call created is taken away again.  The list ``warnings`` of the
-    yielded object names leftovers of earlier runs that were kept."""
+def folder_lock(out: Path, option: str = "--out"):
+    """Hold the lock of the folder ``out`` (created where missing) for the block: a second granlab command
+    writing into the same folder meanwhile is refused with an OutputError.  Yields the topmost folder this
+    call created (None where ``out`` existed); on an exception a folder this call created is taken away
+    again where it holds nothing."""
     out = Path(out)
     top = make_out_dir(out, option)
     lock_path = out / LOCK_NAME
-    fd = None
     try:
         fd = _lock(lock_path, out, option)
+    except OSError as exc:
+        remove_if_empty(top, out)
+        raise write_error(exc, out, option) from None
     except BaseException:
         remove_if_empty(top, out)
         raise
-    stage = None
     try:
-        for old in out.glob(STAGE_PREFIX + "*"):  # left by a run that was killed (we hold the lock)
-            shutil.rmtree(old, ignore_errors=True)
-        stage = Path(tempfile.mkdtemp(prefix=STAGE_PREFIX, dir=out))
-        run = StagedRun(stage, out)
-        yield run
-        run.warnings += _publish(stage, out)
+        yield top
     except BaseException:
-        if stage is not None:
-            shutil.rmtree(stage, ignore_errors=True)
         _unlock(fd, lock_path)
         fd = None
         remove_if_empty(top, out)
         raise
     finally:
-        if stage is not None and stage.exists():
-            shutil.rmtree(stage, ignore_errors=True)
         if fd is not None:
             _unlock(fd, lock_path)
+
+
+@contextmanager
+def staged_output(out: Path, option: str = "--out", publish=None):
+    """One folder holds one command's output.  Takes the lock of ``out`` (folder_lock), yields a fresh
+    staging folder inside it and, when the block ends without an exception, moves the staged files into
+    ``out`` by ``publish(stage, out)`` (default: a run's, :func:`_publish`: summary.json last, after the CSVs
+    of tests of the previous run that this one did not write are removed; :func:`publish_files`: each
+    staged file replaces its namesake).  On an exception nothing is published, an OSError (a full disk, a
+    name too long) becomes a one-line OutputError, and a folder this call created is taken away again.
+    The list ``warnings`` of the yielded object names leftovers of earlier runs that were kept."""
+    out = Path(out)
+    publish = publish or _publish
+    with folder_lock(out, option):
+        stage = None
+        try:
+            for old in out.glob(STAGE_PREFIX + "*"):  # left by a command that was killed (we hold the lock)
+                shutil.rmtree(old, ignore_errors=True)
+            stage = Path(tempfile.mkdtemp(prefix=STAGE_PREFIX, dir=out))
+            run = StagedRun(stage, out)
+            yield run
+            run.warnings += publish(stage, out) or []
+        except OSError as exc:
+            raise write_error(exc, out, option) from None
+        finally:
+            if stage is not None and stage.exists():
+                shutil.rmtree(stage, ignore_errors=True)
+
+
+def publish_files(stage: Path, out: Path) -> list[str]:
+    """Move every staged file (or folder) into ``out``, each replacing its namesake there; nothing else in
+    ``out`` is touched."""
+    for src in sorted(stage.iterdir()):
+        dst = out / src.name
+        if src.is_dir() and dst.is_dir():
+            shutil.rmtree(dst)
+        os.replace(src, dst)
+    return []
 
 
 class StagedRun:
@@ -225,7 +318,7 @@ def _lock(lock_path: Path, out: Path, option: str) -> int:
             except OSError:
                 owner = ""
             os.close(fd)
-            raise OutputError(f"{option}: {out} is in use by another granlab run"
+            raise OutputError(f"{option}: {out} is in use by another granlab command"
                               f"{f' (pid {owner})' if owner.isdigit() else ''}; allowed: wait for it to end, or "
                               f"choose another --out") from None
         # the lock file may have been removed by the run that held it, between our open and lock
@@ -234,8 +327,12 @@ def _lock(lock_path: Path, out: Path, option: str) -> int:
         except FileNotFoundError:
             same = False
         if same:
-            os.ftruncate(fd, 0)
-            os.write(fd, str(os.getpid()).encode())
+            try:
+                os.ftruncate(fd, 0)
+                os.write(fd, str(os.getpid()).encode())
+            except OSError:  # a full disk: no lock left behind
+                _unlock(fd, lock_path)
+                raise
             return fd
         os.close(fd)
     raise OutputError(f"{option}: {out}: cannot take the lock {lock_path}; allowed: a folder no other run uses")
@@ -290,11 +387,18 @@ def _cell(v, fmt: str) -> str:
 
 def results_table(rows: list[dict]) -> list[str]:
     """The lines of the table granlab run prints: one row per test (rows: :func:`summarize` with the
-    test's summary entry), with NRMSE columns and their definition where a test has a measurement."""
+    test's summary entry), with NRMSE columns and their definition where a test has a measurement, and
+    N_L with its criterion (run, and measured) where a test has a cyclic onset block."""
     with_exp = any("nrmse" in r for r in rows)
+    with_nl = any("N_L" in r for r in rows)
+    with_nl_exp = any("N_L_measured" in r for r in rows)
     head = f"{'test':<24} {'status':<10} {'q_peak_kPa':>11} {'eps_a@peak':>10} {'q/p_end':>8} {'e_end':>7} {'time_s':>7}"
     if with_exp:
         head += f" {'NRMSE_q':>8} {'NRMSE_v':>8}"
+    if with_nl:
+        head += f" {'N_L':>7} {'onset':<16}"
+    if with_nl_exp:
+        head += f" {'N_L_exp':>7} {'onset_exp':<16}"
     lines = [head, "-" * len(head)]
     for r in rows:
         line = (f"{r['name']:<24} {r['status']:<10} {_cell(r.get('peak_q_kPa'), '11.1f')} "
@@ -305,11 +409,19 @@ def results_table(rows: list[dict]) -> list[str]:
             qv = e.get("q_kPa", e.get("sigma_ratio"))
             vv = e.get("eps_v", e.get("e", e.get("u_kPa")))
             line += f" {_cell(qv, '8.3f')} {_cell(vv, '8.3f')}"
-        lines.append(line)
+        for suffix, on in (("", with_nl), ("_measured", with_nl_exp)):
+            if on:
+                crit = r.get("N_L_criterion" + suffix) or ("not reached" if "N_L" + suffix in r else "")
+                line += f" {_cell(r.get('N_L' + suffix), '7.2f')} {crit:<16}"
+        lines.append(line.rstrip())
     if with_exp:
         lines.append("NRMSE: RMS of (simulation at the measured axial strains - measurement) up to the test's "
                      "configured end (the last simulated value held after an early stop), divided by the measured "
                      "range of the whole curve (q or sigma_1/sigma_3; eps_v, e or u)")
+    if with_nl:
+        lines.append("N_L: cycles from the start of cycling to the first of ru = du/p'0, the double amplitude (DA) "
+                     "or the single amplitude (SA) of eps_a reaching its threshold, else to the flow instability "
+                     "(q falls under stress control); 'not reached': none within the step (docs/cyclic.md)")
     return lines
 
 

@@ -465,7 +465,7 @@ def test_two_concurrent_runs_never_mix(tmp_path):
         for so, se, rc in results:
             assert rc in (0, 2), se
             if rc == 2:
-                assert se.strip().startswith("--out: ") and "in use by another granlab run" in se, se
+                assert se.strip().startswith("--out: ") and "in use by another granlab command" in se, se
                 assert "Traceback" not in se
         assert 0 in [rc for *_, rc in results]
         summary = json.loads((out / "summary.json").read_text())
