@@ -146,3 +146,19 @@ def test_small_valid_study_runs(tmp_path, runner):
     assert set(df["status"]) == {"completed"}
     assert {"reference.json", "report.md", "work_precision_t1.png"} <= {p.name for p in (tmp_path / "conv").iterdir()}
     assert "t1: rule bazant_oh_21" in res.stdout
+
+
+def test_a_reference_that_stops_is_one_line_and_leaves_no_folder(tmp_path, runner, monkeypatch):
+    """A reference run that stops (forced here) ends the study with one line and exit 1, and the
+    output folder, made for the study, is taken away again (it was a RuntimeError traceback)."""
+    from granlab.analysis import convergence as conv
+    from granlab.driver.run import Result
+
+    monkeypatch.setattr(conv, "run_test", lambda cfg, test: Result(test.name, [], "failed", "step 1: stopped here"))
+    (tmp_path / "case.yaml").write_text(BASE)
+    res = runner.invoke(app, ["convergence", "case.yaml", "--out", "conv"])
+    assert res.exit_code == 1, res.output
+    assert "Traceback" not in res.output
+    [line] = res.stderr.rstrip("\n").split("\n")
+    assert line == "t1: the reference (lebedev_23, d_eps 6.25e-05) did not complete: step 1: stopped here", line
+    assert _tree(tmp_path) == ["case.yaml"]
