@@ -305,8 +305,12 @@ def test_bad_config_one_line_naming_file_field_range(tmp_path, patch, pattern):
 
 def test_cli_bad_options(tmp_path):
     cal = make_case(tmp_path, TWO)
-    for args, text in ((["--workers", "0"], "--workers: 0; allowed: an integer >= 1"),
-                       (["--budget", "0"], "--budget: 0; allowed: an integer >= 1"),
+    for args, text in ((["--workers", "0"], "--workers: 0; allowed: an integer in [1, 256]"),
+                       (["--budget", "0"], "--budget: 0; allowed: an integer in [1, 10000000]"),
+                       (["--workers", "100000"], "--workers: 100000; allowed: an integer in [1, 256]"),
+                       (["--budget", "1000000000000"], "allowed: an integer in [1, 10000000]"),
+                       (["--scheduler", "nonsense"], "--scheduler: 'nonsense' is not a scheduler address; allowed:"),
+                       (["--scheduler", "tcp://host:99999"], "a port in [1, 65535]"),
                        (["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "give one of them")):
         r = CliRunner().invoke(app, ["calibrate", str(cal), "--out", str(tmp_path / "o"), *args])
         assert r.exit_code == 2 and text in r.output and len(r.output.strip().splitlines()) == 1

@@ -83,7 +83,8 @@ def small_disk(tmp_path):
     try:
         yield d
     finally:
-        subprocess.run(["umount", str(d)], capture_output=True)
+        if subprocess.run(["umount", str(d)], capture_output=True).returncode != 0:
+            subprocess.run(["umount", "-l", str(d)], capture_output=True)
 
 
 def _fill(d: Path, leave: int) -> None:

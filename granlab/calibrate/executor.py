@@ -87,6 +87,9 @@ class ProcessExecutor(Executor):
         self.pool.shutdown(wait=not cancel, cancel_futures=cancel)
 
 
+CONNECT_TIMEOUT_S = 8  # an unreachable scheduler is reported within about this (one line, exit 2)
+
+
 class DaskExecutor(Executor):
     """--scheduler ADDR: the workers of a Dask distributed scheduler (optional extra
     ``granlab[distributed]``).  Dask's nanny starts worker processes with single-threaded BLAS."""
@@ -96,7 +99,7 @@ class DaskExecutor(Executor):
             from distributed import Client
         except ImportError:
             raise RuntimeError("--scheduler needs Dask distributed: pip install 'granlab[distributed]'") from None
-        self.client = Client(address, set_as_default=False)
+        self.client = Client(address, set_as_default=False, timeout=CONNECT_TIMEOUT_S)
         info = self.client.scheduler_info()
         self.workers = max(1, sum(w.get("nthreads", 1) for w in info.get("workers", {}).values()))
         self.label = f"Dask scheduler {address} ({self.workers} worker threads)"

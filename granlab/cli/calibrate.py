@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Optional
 
@@ -11,11 +12,22 @@ from ..errors import EXIT_SIM_FAILED, GranlabError, InputError
 from ._common import echo_err, fail, made_out_dir
 
 
+MAX_WORKERS = 256  # local processes; a cluster's workers come by --scheduler
+MAX_BUDGET = 10_000_000
+_ADDRESS = re.compile(r"^(?:(?:tcp|tls)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(\d{1,5})$")
+
+
 def _check_options(workers: int, budget: Optional[int], scheduler: Optional[str]) -> None:
-    if workers < 1:
-        raise InputError(f"--workers: {workers}; allowed: an integer >= 1")
-    if budget is not None and budget < 1:
-        raise InputError(f"--budget: {budget}; allowed: an integer >= 1")
+    if not 1 <= workers <= MAX_WORKERS:
+        raise InputError(f"--workers: {workers}; allowed: an integer in [1, {MAX_WORKERS}] (local processes; more "
+                         f"workers by --scheduler)")
+    if budget is not None and not 1 <= budget <= MAX_BUDGET:
+        raise InputError(f"--budget: {budget}; allowed: an integer in [1, {MAX_BUDGET}] evaluations")
+    if scheduler is not None:
+        m = _ADDRESS.match(scheduler.strip())
+        if m is None or not 1 <= int(m.group(2)) <= 65535:
+            raise InputError(f"--scheduler: {scheduler!r} is not a scheduler address; allowed: [tcp:// or tls://]"
+                             f"HOST:PORT with a port in [1, 65535], e.g. tcp://10.0.0.5:8786")
     if scheduler is not None and workers != 1:
         raise InputError("--scheduler and --workers: give one of them (the scheduler's workers evaluate)")
     if scheduler is not None:

@@ -30,7 +30,7 @@ def run(
     tests = cfg.tests
     if test:
         names = {t.name for t in tests}
-        unknown = [t for t in test if t not in names]
+        unknown = [t if t.strip() else repr(t) for t in test if t not in names]
         if unknown:
             raise InputError(f"{config}: --test: unknown test(s) {', '.join(unknown)}; allowed: "
                              f"{', '.join(sorted(names))}")
