@@ -111,17 +111,19 @@ class Until(_Strict):
                              "range (0, 1]; undrained steps only")
     eps_a_da: Num | None = Field(None, gt=0, le=1, description="double-amplitude axial strain within a cycle "
                                    "reached [-], range (0, 1]; cyclic steps only")
-    cycles: Int | None = Field(None, ge=1, le=10_000, description="number of load cycles completed, range [1, 10000]; "
-                               "cyclic steps only")
+    eps_a_sa: Num | None = Field(None, gt=0, le=STRAIN_MAX, description="single-amplitude axial strain |eps_a - eps_a "
+                                   "at the step's start| reached [-], range (0, 0.5]; cyclic steps only")
+    cycles: Int | None = Field(None, ge=1, le=10_000, description="number of load cycles completed (pairs of "
+                               "reversals: the step ends at its 2n-th reversal), range [1, 10000]; cyclic steps only")
     liquefaction: bool = Field(False, description="stop when p falls below numerics.liquefaction_p_kPa; undrained "
                                "steps only")
 
     @model_validator(mode="after")
     def _one(self):
         if all(getattr(self, k) is None for k in ("eps_a", "eps_v", "q_kPa", "p_kPa", "eta", "sigma_a_kPa",
-                                                  "ru", "eps_a_da", "cycles")) and not self.liquefaction:
+                                                  "ru", "eps_a_da", "eps_a_sa", "cycles")) and not self.liquefaction:
             raise ValueError("give at least one condition (eps_a, eps_v, q_kPa, p_kPa, eta, sigma_a_kPa, "
-                             "ru, eps_a_da, cycles, liquefaction)")
+                             "ru, eps_a_da, eps_a_sa, cycles, liquefaction)")
         return self
 
 
@@ -233,8 +235,21 @@ class OedometricStep(_Step):
         return ("eps_a", "eps_v", "p_kPa", "sigma_a_kPa")
 
 
+class Onset(_Strict):
+    """The criteria of the onset of liquefaction of a cyclic step, N_L (granlab/cyclic.py, docs/cyclic.md):
+    the first N at which one is met; null switches a criterion off."""
+
+    ru: Num | None = Field(0.95, gt=0, le=1, description="excess pore pressure ratio du / p'0 reached [-] (du and "
+                           "p'0 from the step's start), range (0, 1]")
+    eps_a_da: Num | None = Field(0.05, gt=0, le=1, description="double amplitude of eps_a within the last cycle "
+                                 "reached [-], range (0, 1]")
+    eps_a_sa: Num | None = Field(0.05, gt=0, le=STRAIN_MAX, description="single amplitude |eps_a - eps_a at the "
+                                 "step's start| reached [-], range (0, 0.5]")
+
+
 class CyclicTriaxialStep(_Step):
-    """Triaxial cycles between +-amplitude of q [kPa] (stress control) or of eps_a [-] (strain control)."""
+    """Triaxial cycles between q_static +- amplitude of q [kPa] (stress control) or +-amplitude of eps_a [-]
+    (strain control), from the state the step starts at (docs/cyclic.md)."""
 
     cyclic: ClassVar[bool] = True
 
@@ -242,9 +257,18 @@ class CyclicTriaxialStep(_Step):
     drainage: Literal["drained", "undrained"] = "undrained"
     control: Literal["stress", "strain"] = "stress"
     amplitude_q_kPa: Num | None = Field(None, gt=0, le=STRESS_MAX_KPA, description="stress control: q reverses at "
-                                          "+-amplitude [kPa], range (0, 1e5]")
+                                          "q_static_kPa +-amplitude [kPa], range (0, 1e5]")
     amplitude_eps_a: Num | None = Field(None, gt=0, le=0.2, description="strain control: eps_a reverses at "
                                           "+-amplitude [-], range (0, 0.2]")
+    q_static_kPa: Num = Field(0.0, ge=-STRESS_MAX_KPA, le=STRESS_MAX_KPA, description="stress control: the mean "
+                              "deviator the cycles reverse about [kPa] (signed), range [-1e5, 1e5]; applied by an "
+                              "earlier step (the step starts from the current q, which must lie between the two "
+                              "reversal points)")
+    first: Direction = Field("compression", description="the first half-cycle: compression (q up to q_static + "
+                             "amplitude, eps_a up to +amplitude) or extension (down)")
+    onset: Onset | None = Field(None, description="the criteria of N_L, the number of cycles to the onset of "
+                                "liquefaction, reported in summary.json (and a column N of the cycles counted "
+                                "from the step's start); {} for the defaults")
     until: Until = Field(description=UNTIL_DESCRIPTION)
 
     @model_validator(mode="after")
@@ -253,7 +277,22 @@ class CyclicTriaxialStep(_Step):
             raise ValueError("stress-controlled cycles need amplitude_q_kPa (and no amplitude_eps_a)")
         if self.control == "strain" and (self.amplitude_eps_a is None or self.amplitude_q_kPa is not None):
             raise ValueError("strain-controlled cycles need amplitude_eps_a (and no amplitude_q_kPa)")
+        if self.control == "strain" and self.q_static_kPa != 0:
+            raise ValueError("q_static_kPa applies to stress-controlled cycles only (strain-controlled ones reverse "
+                             "at +-amplitude_eps_a); allowed: omit q_static_kPa, or control: stress")
         return self
+
+    def centre(self) -> float:
+        """The value the cycles reverse about: q_static_kPa [kPa] (stress control) or 0 (strain control)."""
+        return self.q_static_kPa if self.control == "stress" else 0.0
+
+    def amplitude(self) -> float:
+        """The amplitude about centre(): amplitude_q_kPa [kPa] or amplitude_eps_a [-]."""
+        return self.amplitude_q_kPa if self.control == "stress" else self.amplitude_eps_a
+
+    def first_sign(self) -> float:
+        """+1 where the first half-cycle loads (compression), -1 where it unloads (extension)."""
+        return 1.0 if self.first == "compression" else -1.0
 
 
 _COMPONENTS = ("11", "22", "33", "23", "13", "12")
@@ -462,7 +501,8 @@ def until_not_applicable(step) -> dict[str, str]:
     """Keys of ``until`` that can never end this step -> why (the physics of the step kind)."""
     no: dict[str, str] = {}
     if not step.cyclic:
-        no["cycles"] = no["eps_a_da"] = f"a {step.kind} step has no load cycles (only cyclic_triaxial steps do)"
+        no["cycles"] = no["eps_a_da"] = no["eps_a_sa"] = \
+            f"a {step.kind} step has no load cycles (only cyclic_triaxial steps do)"
     if step.drained():
         no["ru"] = "a drained step has no excess pore pressure (ru = u/sigma'_r0 needs drainage: undrained)"
         no["liquefaction"] = ("liquefaction is the loss of effective stress to pore pressure, which needs "
@@ -643,13 +683,17 @@ def _until_problems(s, sloc: tuple, start: dict | None, first: bool) -> list[tup
 
 def _cyclic_problems(s: "CyclicTriaxialStep", sloc: tuple, start: dict | None,
                      first: bool) -> list[tuple[tuple, str]]:
-    """Targets a cyclic step never reaches within its amplitude, and a drained amplitude beyond sigma_r."""
+    """Targets a cyclic step never reaches within its amplitude, a drained amplitude beyond sigma_r, a
+    q_static the step's start cannot cycle about (its q outside the two reversal points) and an onset
+    block on strain-controlled cycles."""
     out = []
     until = s.until
-    if s.control == "stress" and until.q_kPa is not None and abs(until.q_kPa) > s.amplitude_q_kPa:
+    qs, amp = s.centre(), s.amplitude()
+    about = f"{_show(qs)} +-" if qs else "+-"
+    if s.control == "stress" and until.q_kPa is not None and abs(until.q_kPa - qs) > amp:
+        allowed = "|q_kPa| <= amplitude_q_kPa" if not qs else f"{_show(qs - amp)} <= q_kPa <= {_show(qs + amp)} kPa"
         out.append((sloc + ("until", "q_kPa"), f"q_kPa = {_show(until.q_kPa)} kPa is never reached: the "
-                                               f"cycles reverse at +-{_show(s.amplitude_q_kPa)} kPa; "
-                                               f"allowed: |q_kPa| <= amplitude_q_kPa"))
+                                               f"cycles reverse at {about}{_show(amp)} kPa; allowed: {allowed}"))
     if s.control == "strain" and until.eps_a is not None and abs(until.eps_a) > s.amplitude_eps_a:
         out.append((sloc + ("until", "eps_a"), f"eps_a = {_show(until.eps_a)} is never reached: the "
                                                f"cycles reverse at +-{_show(s.amplitude_eps_a)}; "
@@ -659,13 +703,25 @@ def _cyclic_problems(s: "CyclicTriaxialStep", sloc: tuple, start: dict | None,
                     f"eps_a_da = {_show(until.eps_a_da)} is never reached: cycles of +-"
                     f"{_show(s.amplitude_eps_a)} have a double amplitude of {_show(2 * s.amplitude_eps_a)};"
                     f" allowed: eps_a_da <= 2 amplitude_eps_a"))
+    if s.control == "strain" and s.onset is not None:
+        out.append((sloc + ("onset",), "N_L is the onset of liquefaction under stress-controlled cycles; "
+                                       "allowed: omit onset, or control: stress"))
     sr = start.get("sigma_r") if start is not None and first else None
     if s.control == "stress" and s.drained() and sr is not None:
-        if s.amplitude_q_kPa >= sr:
+        if amp - qs >= sr:
+            what = f"amplitude - q_static = {_show(amp - qs)} kPa" if qs else f"{_show(amp)} kPa"
             out.append((sloc + ("amplitude_q_kPa",),
-                        f"{_show(s.amplitude_q_kPa)} kPa can never be reached in extension with "
+                        f"{what} can never be reached in extension with "
                         f"sigma_r = {_show(sr)} kPa constant (sigma_a = sigma_r - amplitude would be "
-                        f"<= 0); allowed: (0, {_show(sr)}) kPa"))
+                        f"<= 0); allowed: (0, {_show(sr + qs)}) kPa"))
+    q0 = start.get("q_kPa") if start is not None and first else None
+    if s.control == "stress" and q0 is not None and not qs - amp < q0 < qs + amp:
+        out.append((sloc + ("q_static_kPa",),
+                    f"{_show(qs)} kPa cannot be cycled about from the step's start at q = {_show(q0)} kPa: the "
+                    f"cycles start from the current q, which must lie between the reversal points "
+                    f"{_show(qs - amp)} and {_show(qs + amp)} kPa; allowed: apply the static shear in an earlier "
+                    f"step (the laboratory's: kind: triaxial, lateral: p, until: {{q_kPa: {_show(qs)}}}), or "
+                    f"{_show(q0 - amp)} < q_static_kPa < {_show(q0 + amp)} kPa"))
     return out
 
 

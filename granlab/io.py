@@ -399,6 +399,7 @@ def results_table(rows: list[dict]) -> list[str]:
         head += f" {'N_L':>7} {'onset':<16}"
     if with_nl_exp:
         head += f" {'N_L_exp':>7} {'onset_exp':<16}"
+    head = head.rstrip()
     lines = [head, "-" * len(head)]
     for r in rows:
         line = (f"{r['name']:<24} {r['status']:<10} {_cell(r.get('peak_q_kPa'), '11.1f')} "

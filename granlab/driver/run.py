@@ -244,6 +244,11 @@ class _TestRun:
         self.any_undrained = any(is_undrained(s) for s in test.steps)
         self.any_cyclic = any(isinstance(s, C.CyclicTriaxialStep) for s in test.steps)
         self.any_b = any(isinstance(s, C.TrueTriaxialStep) for s in test.steps)
+        self.any_onset = any(getattr(s, "onset", None) is not None for s in test.steps)  # the N column, N_L
+        if self.any_onset:
+            from ..cyclic import onset_spec
+
+            stats["onset"] = onset_spec(cfg, test)
         self.rows: list[dict] = []
         self.diag = test.diagnostics[0] if test.diagnostics else None
         self.rose, self.n_rose, self.snaps = list(test.rose_at_eps_a), 0, []
@@ -268,6 +273,8 @@ class _TestRun:
             row["b"] = q["b"]
         if self.any_cyclic:
             row["cycle"] = q["cycle"]
+        if self.any_onset:
+            row["N"] = self.ctx.n_cycles
         row["iterations"] = iters
         row["residual"] = resid
         if self.diag is not None:
@@ -419,9 +426,10 @@ class _StepRun:
 
     def _check_budget(self) -> None:
         num, ctx = self.t.num, self.t.ctx
-        if self.n_inc >= num.max_increments:
-            raise self.fail(self.t.quantities(), f"used its budget of {num.max_increments} increments "
-                            f"(numerics.max_increments) before an end condition was met ({self.targets.text()})")
+        if self.targets.budget_used(self.n_inc) >= num.max_increments:
+            raise self.fail(self.t.quantities(), f"used its budget of {num.max_increments} increments"
+                            f"{self.targets.budget_scope} (numerics.max_increments) before an end condition was "
+                            f"met ({self.targets.text()})")
         if abs(ctx.eps[0]) > STRAIN_LIMIT + STRAIN_LIMIT_TOL:
             raise self.fail(self.t.quantities(), f"|eps_a| passed the strain limit of {STRAIN_LIMIT:g} "
                             f"({100 * STRAIN_LIMIT:g} %) before an end condition was met ({self.targets.text()})")

@@ -14,11 +14,13 @@ strains are totals from the start of the test; stresses in kPa.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import config as C
+from ..micromech.voigt import q_invariant
 from .control import Restriction
 
 STRAIN, STRESS, RAMP = "strain", "stress", "ramp"  # what the increment size h measures
@@ -40,6 +42,7 @@ class Context:
     reversals: int = 0
     sr0: float | None = None  # effective lateral stress when undrained shearing began
     cycle_eps_hist: list = field(default_factory=list)
+    n_cycles: float = 0.0  # cyclic steps: N, the cycles from the step's start, fractional (CyclicTriaxial)
 
     def mean_stress(self) -> float:
         """p [kPa] of the committed state."""
@@ -50,7 +53,8 @@ class Context:
         """The fields a committed increment changes (to undo it).  sigma and eps are replaced by
         new arrays at each commit, never written in place, so they are kept by reference."""
         return dict(sigma=self.sigma, eps=self.eps, e=self.e, ramp_done=self.ramp_done,
-                    cyc_sign=self.cyc_sign, reversals=self.reversals, cycle_eps_hist=list(self.cycle_eps_hist))
+                    cyc_sign=self.cyc_sign, reversals=self.reversals, cycle_eps_hist=list(self.cycle_eps_hist),
+                    n_cycles=self.n_cycles)
 
     def restore(self, saved: dict) -> None:
         """Back to a state of :meth:`saved`."""
@@ -377,8 +381,16 @@ class Oedometric(StepKind):
 
 
 class CyclicTriaxial(StepKind):
-    """Axial strain driven back and forth between +-amplitude of q (stress control) or of eps_a
-    (strain control), at constant total lateral stress."""
+    """Axial strain driven back and forth between q_static +- amplitude of q (stress control) or +-amplitude
+    of eps_a (strain control), at constant total lateral stress, from the state the step starts at; the
+    first half-cycle toward the step's ``first`` side.
+
+    N, the cycles since the step's start (``committed``), is counted as the laboratory's sinusoidal command
+    counts it: in leg L (L reversals done, loading toward the side s) at the value v (q or eps_a) it is
+    (2L - 1)/4 + (asin(s (v - c)/a) + pi/2) / (2 pi), c the centre, a the amplitude, and asin(s (v - c)/a)
+    / (2 pi) in the first leg, less its value at the step's start: 0 there, 1/4 at the first reversal
+    point, 3/4 at the second, 1 back at the centre.  N never runs back (where q falls, the flow
+    instability, it holds)."""
 
     schema = C.CyclicTriaxialStep
     cyclic = True
@@ -411,17 +423,48 @@ class CyclicTriaxial(StepKind):
         """The drive of the dissipation (``DissipationDrive``)."""
         return DissipationDrive(self, S_ref)
 
+    def _value(self, sigma, eps) -> float:
+        """The controlled value: q [kPa] (stress control) or eps_a (strain control)."""
+        return q_invariant(sigma) if self.step.control == "stress" else float(eps[0])
+
+    def _phase(self, v: float, legs: int, sign: float) -> float:
+        """N of the sinusoidal command at the value v in leg ``legs`` (loading toward ``sign``), unshifted."""
+        x = min(max(sign * (v - self.step.centre()) / self.step.amplitude(), -1.0), 1.0)
+        if legs == 0:
+            return math.asin(x) / (2.0 * math.pi)
+        return (2 * legs - 1) / 4.0 + (math.asin(x) + 0.5 * math.pi) / (2.0 * math.pi)
+
+    def start_problem(self, v0: float) -> str | None:
+        """Why the cycles cannot start from the value v0 (q [kPa] or eps_a): it must lie strictly between the
+        two reversal points, else None."""
+        c, a = self.step.centre(), self.step.amplitude()
+        if c - a < v0 < c + a:
+            return None
+        if self.step.control == "stress":
+            return (f"q = {v0:.6g} kPa at the step's start lies outside the reversal points q_static_kPa "
+                    f"+- amplitude_q_kPa = {c - a:.6g} and {c + a:.6g} kPa: apply the static shear in an earlier step "
+                    f"(kind: triaxial, lateral: p, until: {{q_kPa: {c:.6g}}})")
+        return (f"eps_a = {v0:.6g} at the step's start lies outside the reversal points +-amplitude_eps_a = "
+                f"+-{a:.6g}")
+
     def start(self, ctx):
-        """Loading first, no reversal yet."""
+        """The first half-cycle toward ``first``, no reversal yet, N = 0."""
         super().start(ctx)
-        ctx.cyc_sign, ctx.reversals = 1.0, 0
+        ctx.cyc_sign, ctx.reversals = self.step.first_sign(), 0
         ctx.cycle_eps_hist = [float(ctx.eps[0])]
+        ctx.n_cycles = 0.0
+        self.n0 = self._phase(self._value(ctx.sigma, ctx.eps), 0, ctx.cyc_sign)
+
+    def committed(self, ctx, h):
+        """N of the committed state (the class's docstring)."""
+        ctx.n_cycles = max(ctx.n_cycles, self._phase(self._value(ctx.sigma, ctx.eps), ctx.reversals, ctx.cyc_sign)
+                           - self.n0)
 
     def reversal(self, q_new, ctx):
-        """A reversal where q (stress control) or eps_a (strain control) passed +-amplitude."""
+        """A reversal where q (stress control) or eps_a (strain control) passed centre +- amplitude."""
         st = self.step
-        key, amp = ("q_kPa", st.amplitude_q_kPa) if st.control == "stress" else ("eps_a", st.amplitude_eps_a)
-        tv = ctx.cyc_sign * amp
+        key = "q_kPa" if st.control == "stress" else "eps_a"
+        tv = st.centre() + ctx.cyc_sign * st.amplitude()
         return ("reverse", key, tv) if (q_new[key] - tv) * ctx.cyc_sign >= 0 else None
 
     def reverse(self, ctx: Context, eps_a: float) -> None:

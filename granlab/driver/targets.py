@@ -3,7 +3,9 @@ watched for progress by the step's budget.
 
 A step stops INCOMPLETE when none of its targets has come closer over STALL_INCREMENTS
 increments and STALL_EPS_A of axial strain; a cyclic step without ``until.cycles``, when no
-target has come closer over STALL_CYCLES cycles.
+target has come closer over STALL_CYCLES cycles.  The budget of increments
+(numerics.max_increments) holds for a step, and for each cycle of a cyclic step (``budget_used``):
+a long cyclic step ends at its cycle cap, not on its budget.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ def targets_text(until, best: dict) -> str:
     if until is None:
         return "no until"
     parts = []
-    for k in ("eps_a", "eps_v", "q_kPa", "p_kPa", "eta", "sigma_a_kPa", "ru", "eps_a_da", "cycles"):
+    for k in ("eps_a", "eps_v", "q_kPa", "p_kPa", "eta", "sigma_a_kPa", "ru", "eps_a_da", "eps_a_sa", "cycles"):
         tv = getattr(until, k, None)
         if tv is None:
             continue
@@ -57,6 +59,8 @@ class Targets:
     def __init__(self, kind, q_start: dict, liquefaction_p_kPa: float, fail):
         self.until, self.q_start, self.fail = kind.until, q_start, fail
         self.p_liq = liquefaction_p_kPa
+        self.cyclic = kind.cyclic
+        self.cycles_seen, self.cycle_inc0 = 0, 0  # the cycles completed, the increments at the last one
         self._check_start(kind)
         until = self.until
         # the continuous targets of this step: (key, target value)
@@ -76,6 +80,8 @@ class Targets:
                           if getattr(until, k) is not None and k in q_start}
             if until.eps_a_da is not None:
                 self.cyc_d["eps_a_da"] = until.eps_a_da
+            if until.eps_a_sa is not None:
+                self.cyc_d["eps_a_sa"] = until.eps_a_sa
             if until.liquefaction:
                 self.cyc_d["liquefaction"] = q_start["p_kPa"] - self.p_liq
         self.cyc_tol = {k: CLOSER * max(v, 1e-12) for k, v in self.cyc_d.items()}
@@ -92,6 +98,10 @@ class Targets:
                 raise self.fail({**q0}, f"until.{k} = {tv} is met at the step start")
         for _k, msg in C.wrong_side(kind.step, q0, kind.wrong_side_keys):
             raise self.fail({**q0}, f"until.{msg}")
+        if kind.cyclic:
+            why = kind.start_problem(q0["q_kPa"] if kind.step.control == "stress" else q0["eps_a"])
+            if why is not None:
+                raise self.fail({**q0}, why)
 
     def text(self) -> str:
         """The targets with the closest values reached, for a message."""
@@ -109,10 +119,27 @@ class Targets:
         if until is None:
             return False
         return (until.cycles is not None and reversals // 2 >= until.cycles) or \
-            (until.eps_a_da is not None and q_now["eps_a_da"] >= until.eps_a_da)
+            (until.eps_a_da is not None and q_now["eps_a_da"] >= until.eps_a_da) or \
+            (until.eps_a_sa is not None and self._eps_a_sa(q_now) >= until.eps_a_sa)
+
+    def _eps_a_sa(self, q_now: dict) -> float:
+        """The single amplitude of eps_a: its distance from the step's start."""
+        return abs(q_now["eps_a"] - self.q_start["eps_a"])
+
+    def budget_used(self, n_inc: int) -> int:
+        """The increments that count against numerics.max_increments: the step's, and in a cyclic step those
+        of the current cycle (since the last cycle completed, a pair of reversals)."""
+        return max(n_inc - self.cycle_inc0, 0) if self.cyclic else n_inc
+
+    @property
+    def budget_scope(self) -> str:
+        """What the budget holds for, for a message: '' for a step, ' in one cycle' for a cyclic step."""
+        return " in one cycle" if self.cyclic else ""
 
     def watch_progress(self, q_now: dict, reversals: int, n_inc: int, eps_a: float) -> None:
         """Record how close the targets came; stop the test where they stay out of reach."""
+        if self.cyclic and reversals // 2 > self.cycles_seen:
+            self.cycles_seen, self.cycle_inc0 = reversals // 2, n_inc
         if self.cyc_d:
             self._cycle_progress(q_now, reversals)
         if self.watch:
@@ -122,6 +149,7 @@ class Targets:
         until = self.until
         for k in self.cyc_d:
             d = (until.eps_a_da - q_now["eps_a_da"] if k == "eps_a_da" else
+                 until.eps_a_sa - self._eps_a_sa(q_now) if k == "eps_a_sa" else
                  q_now["p_kPa"] - self.p_liq if k == "liquefaction" else abs(getattr(until, k) - q_now[k]))
             if d < self.cyc_d[k] - self.cyc_tol[k]:
                 self.cyc_d[k], self.cyc_progress = d, reversals // 2
