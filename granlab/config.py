@@ -26,8 +26,8 @@ from .micromech import fabric as fab
 from .errors import GranlabError
 from .micromech.critical_state import bounding_ratios, critical_void_ratio
 from .micromech.material import Numerics
-from .parameters import (STRESS_MAX_KPA, Cap, Coordination, Fabric, Int, Num, Sand,  # noqa: F401 - the schema's names
-                         SandParameters, _no_bool, _Strict, field_range)
+from .parameters import (E0_MIN_UNSTATED, STRESS_MAX_KPA, VOID_RATIO_MARGIN, Cap,  # noqa: F401 - the schema's names
+                         Coordination, Fabric, Int, Num, Sand, SandParameters, _no_bool, _Strict, field_range)
 
 
 class ConfigError(GranlabError, ValueError):
@@ -42,6 +42,9 @@ INCREMENTS_MAX = 100_000  # max_increments and general-step increments (minutes 
 
 # -------------------------------------------------------------------- numerics
 _SOLVER = Numerics()  # the material point's solver defaults, written once in granlab.micromech.material
+# the smallest residual tolerance [-]: about 50 machine epsilons (2.2e-16), what sums of contact forces over
+# the directions resolve (1e-300 could never be met: the model would not start, or a step would stop)
+TOL_MIN = 1e-14
 
 
 class NumericsConfig(_Strict):
@@ -58,9 +61,11 @@ class NumericsConfig(_Strict):
                          "the largest) [-], range (0, 0.05]")
     d_p_kPa: Num = Field(10.0, gt=0, le=1e4, description="mean-stress increment of isotropic steps (adaptive: "
                            "the largest) [kPa], range (0, 1e4]")
-    equilibrium_tol: Num = Field(_SOLVER.equilibrium_tol, gt=0, le=1e-3, description="material Newton: max |R| / mean f_n, range (0, 1e-3]")
+    equilibrium_tol: Num = Field(_SOLVER.equilibrium_tol, gt=0, le=1e-3, description="material Newton: max |R| / mean f_n, "
+                                 "range [1e-14, 1e-3]")
     control_tol: Num = Field(1e-6, gt=0, le=1e-3, description="mixed control: residual relative to p, range (0, 1e-3]")
-    contact_tol: Num = Field(_SOLVER.contact_tol, gt=0, le=1e-6, description="contact return: scaled residual, range (0, 1e-6]")
+    contact_tol: Num = Field(_SOLVER.contact_tol, gt=0, le=1e-6, description="contact return: scaled residual, "
+                             "range [1e-14, 1e-6]")
     contact_substeps: Int = Field(_SOLVER.contact_substeps, ge=1, le=1000, description="equal sub-increments of each contact return, range [1, 1000]")
     nv_update: Literal["implicit", "lagged"] = Field(
         _SOLVER.nv_update, description="contacts per volume N/V within an increment: at its end, solved with it "
@@ -79,6 +84,17 @@ class NumericsConfig(_Strict):
                                 "before it stops INCOMPLETE, range [1, 100000] (1-4 ms each)")
     liquefaction_p_kPa: Num = Field(1.0, gt=0, le=100, description="an undrained test whose p falls below this is "
                                       "liquefied [kPa], range (0, 100]")
+
+    @field_validator("equilibrium_tol", "contact_tol")
+    @classmethod
+    def _resolvable(cls, v: float, info) -> float:
+        """A residual tolerance the round-off of the contact forces can meet."""
+        if v < TOL_MIN:
+            hi = field_range(cls.model_fields[info.field_name])[2]
+            raise ValueError(f"{_show(v)} is below {TOL_MIN:g}, tighter than the round-off of the contact forces "
+                             f"lets a residual get (the model would not start, or a step would stop); allowed: "
+                             f"[{TOL_MIN:g}, {hi:g}]")
+        return v
 
     @field_validator("rule")
     @classmethod
@@ -353,7 +369,9 @@ class Initial(_Strict):
     e0: Num = Field(gt=0, description="void ratio at the start of the test (after consolidation) [-], range "
                       "(0, c0/c1): the coordination number n_c = c0 - c1 e must be > 0, so e0 < "
                       f"{Coordination().c0:g}/{Coordination().c1:g} = {Coordination().c0 / Coordination().c1:.2f} "
-                      "with the default sand.parameters.coordination")
+                      "with the default sand.parameters.coordination; and within the sand's e_min, e_max widened "
+                      f"by {VOID_RATIO_MARGIN:g} (e_max - e_min) on each side, or >= {E0_MIN_UNSTATED:g} for a sand "
+                      "that states neither")
 
     @model_validator(mode="after")
     def _one(self):
@@ -622,6 +640,13 @@ def _initial_problems(cfg: "Config", i: int, t, out: list) -> dict | None:
         out.append((iloc + ("e0",), f"e0 = {_show(ini.e0)} gives a coordination number n_c = c0 - c1 e0 = "
                                     f"{n_c:.3g} <= 0; allowed: (0, {co.c0 / co.c1:.3f}) "
                                     f"(c0/c1 = {co.c0:g}/{co.c1:g})"))
+        return None
+    lo, hi, why = cfg.sand.e0_range()
+    if not lo <= ini.e0 <= hi:  # before anything computes with e0 (5e-324 would overflow (e_c/e0)^n_b)
+        side = f"below {lo:.4g}" if ini.e0 < lo else f"above {hi:.4g}"
+        top = f"{hi:.4g}]" if math.isfinite(hi) else f"{co.c0 / co.c1:.3f})" if co.c1 > 0 else "inf)"
+        out.append((iloc + ("e0",), f"e0 = {_show(ini.e0)} is {side}; allowed: [{lo:.4g}, {top} "
+                                    f"({cfg.sand.name}: {why})"))
         return None
     sig3 = ini.stress()[:3]
     p0 = float(np.mean(sig3))

@@ -11,7 +11,7 @@ import math
 from typing import Annotated, Literal
 
 import annotated_types as at
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_serializer, model_validator
 
 STRESS_MAX_KPA = 1e5  # any stress of a config [kPa] (100 MPa: far beyond grain crushing)
 
@@ -101,13 +101,63 @@ class SandParameters(_Strict):
         "e_over_ec", description="alpha_c^d = alpha_c^c (e/e_c)^n_d (granlab choice) or (e_c/e)^n_d as printed ('paper')")
 
 
+# The void ratios a test may start from.  A sand that states its index void ratios e_min and e_max
+# (the densest and loosest states of the standard tests, e.g. JIS A 1224, ASTM D4253/D4254) allows them
+# widened by a fifth of e_max - e_min on each side, relative densities D_r = (e_max - e)/(e_max - e_min)
+# of -20 % to 120 %: the index tests are conventions, not bounds (the bundled Toyoura VI_TMD6 starts at
+# D_r = -5 %, and a sample placed at e_min gets denser when it is consolidated), while a typo (0.06 for
+# 0.60) lies far outside.  A sand that states neither allows e0 >= 0.35, the densest packing of equal
+# spheres (e = 0.351): uniform sands are looser (e_min about 0.5-0.7), and only well-graded ones are
+# denser, their e_min seldom below 0.3; such a sand states its e_min and e_max.
+VOID_RATIO_MARGIN = 0.2  # of e_max - e_min, on each side of [e_min, e_max] [-]
+E0_MIN_UNSTATED = 0.35  # the lowest e0 of a sand without e_min and e_max [-]
+
+
 class Sand(_Strict):
-    """A sand file: its name, the source of its values, its parameters and its inherent fabric."""
+    """A sand file: its name, the source of its values, its parameters, its inherent fabric and
+    (optionally) its index void ratios e_min, e_max, which bound the void ratio a test starts from."""
 
     name: str = Field(description="name of the sand")
     source: str = Field("", description="where the parameter values come from")
     parameters: SandParameters
     fabric: Fabric = Fabric()
+    e_min: Num | None = Field(None, gt=0, le=5, description="minimum index void ratio (densest state of the "
+                              "standard test) [-], range (0, 5], with e_max; default: not stated")
+    e_max: Num | None = Field(None, gt=0, le=5, description="maximum index void ratio (loosest state of the "
+                              "standard test) [-], range (0, 5], with e_min; default: not stated")
+
+    @model_validator(mode="after")
+    def _index_void_ratios(self):
+        if (self.e_min is None) != (self.e_max is None):
+            raise ValueError("give both e_min and e_max or neither (the margin around them is a fraction of "
+                             "e_max - e_min)")
+        if self.e_min is not None and not self.e_min < self.e_max:
+            raise ValueError(f"e_min = {self.e_min:g} is not below e_max = {self.e_max:g}; allowed: e_min < e_max")
+        return self
+
+    @model_serializer(mode="wrap")
+    def _omit_unstated(self, handler):
+        """e_min, e_max only where stated: the canonical config (and its hash) of a sand without them
+        is what it was before they existed."""
+        out = handler(self)
+        for k in ("e_min", "e_max"):
+            if isinstance(out, dict) and out.get(k, 0) is None:
+                del out[k]
+        return out
+
+    def e0_range(self) -> tuple[float, float, str]:
+        """(lowest, highest e0 a test of this sand may start from [-], why): [e_min, e_max] widened by
+        VOID_RATIO_MARGIN (e_max - e_min) where the sand states them, else [E0_MIN_UNSTATED, inf)."""
+        if self.e_min is None:
+            return E0_MIN_UNSTATED, math.inf, (
+                f"no e_min, e_max stated, so e0 >= {E0_MIN_UNSTATED:g}, about the densest packing of equal spheres "
+                f"(e = 0.351); only well-graded sands are denser, their e_min seldom below 0.3: state the sand's "
+                f"e_min and e_max to go below")
+        m = VOID_RATIO_MARGIN * (self.e_max - self.e_min)
+        return self.e_min - m, self.e_max + m, (
+            f"e_min = {self.e_min:g}, e_max = {self.e_max:g}, widened by {VOID_RATIO_MARGIN:g} (e_max - e_min) = "
+            f"{m:.3g} on each side: relative densities {-100 * VOID_RATIO_MARGIN:g} % to "
+            f"{100 + 100 * VOID_RATIO_MARGIN:g} %")
 
 
 def field_range(f) -> tuple[float, bool, float, bool]:

@@ -8,6 +8,11 @@
 # The calibration of this sand (granlab calibrate) replaces it.
 name: Karlsruhe fine sand (provisional)
 source: "CSL fitted to TMD1-25 end states (experiments/karlsruhe_csl.py); other constants from the Hostun set of the seed paper, k_n0 scaled by d50"
+# index void ratios (they bound e0; granlab/parameters.py, Sand.e0_range): experiments/karlsruhe_fine_sand/SOURCE.md,
+# "All specimens: Karlsruhe fine sand, ... e_max = 1.054, e_min = 0.677 (values from the papers / the Wang
+# compilation)" (Wichtmann & Triantafyllidis; also the sidecars experiments/karlsruhe_fine_sand/TMD*.yaml)
+e_min: 0.677
+e_max: 1.054
 parameters:
   kn0_N_per_mm: 44.9
   ne: 0.04

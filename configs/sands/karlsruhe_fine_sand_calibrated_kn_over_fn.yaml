@@ -13,6 +13,11 @@ name: Karlsruhe fine sand (calibrated on TMD2, 5, 7, 10, 17, 20, 22, 25; hardeni
 source: 'granlab calibrate configs/calibrate_karlsruhe.yaml: CMA-ES from configs/sands/karlsruhe_fine_sand.yaml,
   objective mean_nrmse = 0.0962094 on TMD2, TMD5, TMD7, TMD10, TMD17, TMD20, TMD22,
   TMD25'
+# index void ratios (they bound e0; granlab/parameters.py, Sand.e0_range): experiments/karlsruhe_fine_sand/SOURCE.md,
+# "All specimens: Karlsruhe fine sand, ... e_max = 1.054, e_min = 0.677 (values from the papers / the Wang
+# compilation)" (Wichtmann & Triantafyllidis; also the sidecars experiments/karlsruhe_fine_sand/TMD*.yaml)
+e_min: 0.677
+e_max: 1.054
 parameters:
   kn0_N_per_mm: 35.15184168169957
   ne: 0.04

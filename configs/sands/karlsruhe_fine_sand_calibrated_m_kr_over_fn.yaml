@@ -12,6 +12,11 @@
 name: Karlsruhe fine sand (calibrated on TMD2, 5, 7, 10, 17, 20, 22, 25; hardening_scale m_kr_over_fn)
 source: 'granlab calibrate configs/calibrate_karlsruhe.yaml: CMA-ES from configs/sands/karlsruhe_fine_sand.yaml,
   2400 evaluations under kn_over_fn, h rescaled to m_kr_over_fn (docs/calibration_karlsruhe.md)'
+# index void ratios (they bound e0; granlab/parameters.py, Sand.e0_range): experiments/karlsruhe_fine_sand/SOURCE.md,
+# "All specimens: Karlsruhe fine sand, ... e_max = 1.054, e_min = 0.677 (values from the papers / the Wang
+# compilation)" (Wichtmann & Triantafyllidis; also the sidecars experiments/karlsruhe_fine_sand/TMD*.yaml)
+e_min: 0.677
+e_max: 1.054
 parameters:
   kn0_N_per_mm: 35.15184168169957
   ne: 0.04

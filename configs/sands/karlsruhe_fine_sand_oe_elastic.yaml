@@ -6,6 +6,11 @@
 # - the rest: the provisional set karlsruhe_fine_sand.yaml (which stage two frees).
 name: Karlsruhe fine sand (k_n0, n_e from the oedometric unloading; provisional otherwise)
 source: "k_n0, n_e: experiments/karlsruhe_elastic.py on OE1, OE5, OE9, OE12; k_rR: karlsruhe_fine_sand_calibrated.yaml; the rest: karlsruhe_fine_sand.yaml"
+# index void ratios (they bound e0; granlab/parameters.py, Sand.e0_range): experiments/karlsruhe_fine_sand/SOURCE.md,
+# "All specimens: Karlsruhe fine sand, ... e_max = 1.054, e_min = 0.677 (values from the papers / the Wang
+# compilation)" (Wichtmann & Triantafyllidis; also the sidecars experiments/karlsruhe_fine_sand/TMD*.yaml)
+e_min: 0.677
+e_max: 1.054
 parameters:
   kn0_N_per_mm: 21.75
   ne: 0.5649

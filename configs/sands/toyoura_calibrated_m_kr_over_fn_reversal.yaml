@@ -9,6 +9,11 @@ name: Toyoura sand (calibrated on VI_TMD1-6, the default hardening law m_kr_over
 source: 'granlab calibrate docs/hardening_scale/toyoura/m_kr_over_fn+reversal/calibrate.yaml:
   CMA-ES from docs/hardening_scale/toyoura/m_kr_over_fn+reversal/start_sand.yaml,
   objective mean_nrmse = 0.15478 on VI_TMD1, VI_TMD2, VI_TMD3, VI_TMD4, VI_TMD5, VI_TMD6'
+# index void ratios (they bound e0; granlab/parameters.py, Sand.e0_range): experiments/toyoura_verdugo_ishihara1996/
+# SOURCE.md, "Material values given by the database for this file: Gs = 2.65, e_max = 0.977, e_min = 0.597"
+# (the Wang 2026 database's Verdugo & Ishihara 1996 file; also the sidecars VI_TMD1-6.yaml)
+e_min: 0.597
+e_max: 0.977
 parameters:
   kn0_N_per_mm: 753.7322047132345
   ne: 0.04
