@@ -16,6 +16,8 @@ import pandas as pd
 import pytest
 import yaml
 
+from typer.testing import CliRunner
+
 from granlab.cli import app
 
 REPO = Path(__file__).resolve().parents[1]
@@ -384,3 +386,23 @@ def test_help(args, runner):
     else:
         for cmd in ("run", "check", "convert"):
             assert cmd in res.stdout
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["convergence", "configs/quickstart.yaml", "--repeats", "abc"], "Invalid value for '--repeats'"),
+    (["run"], "Missing argument 'config'"),
+    (["run", "configs/quickstart.yaml", "--bogus"], "No such option: --bogus"),
+    (["nosuch"], "No such command 'nosuch'"),
+    (["fabric", "x.csv", "--volume", "big"], "Invalid value for '--volume'")])
+def test_usage_errors_are_one_line(argv, needle):
+    """typer's own refusals (types, missing arguments, unknown options) come as one line naming the
+    command and the option, exit 2, as granlab's refusals do (not a framed box)."""
+    r = CliRunner().invoke(app, argv)
+    lines = r.output.strip().splitlines()
+    assert r.exit_code == 2 and len(lines) == 1 and needle in lines[0], r.output
+    assert "allowed: see " in lines[0] and "--help" in lines[0]
+
+
+def test_help_and_exit_codes_pass_through():
+    assert CliRunner().invoke(app, ["run", "--help"]).exit_code == 0
+    assert CliRunner().invoke(app, ["--version"]).exit_code == 0
