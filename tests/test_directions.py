@@ -112,3 +112,12 @@ def test_geometry():
     # tests/test_parameters.py)
     assert F.coordination_number(0.6, 13.28, 8.0) == pytest.approx(8.48)
     assert F.contacts_per_volume(0.6, 1.3, 13.28, 8.0) == pytest.approx(3 * 8.48 / (math.pi * 1.3**3 * 1.6))
+
+
+@pytest.mark.parametrize("order", [6, 33, 200])
+def test_lebedev_order_scipy_lacks_is_a_value_error(order):
+    """Orders SciPy has no rule for (even orders, gaps such as 33, very high ones) are a ValueError
+    naming the allowed orders, which config checking turns into one line; not scipy's
+    NotImplementedError."""
+    with pytest.raises(ValueError, match="allowed: an odd order >= 5"):
+        D.get_rule(f"lebedev_{order}")

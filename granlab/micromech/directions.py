@@ -109,7 +109,11 @@ def lebedev(order: int) -> DirectionRule:
     if order < 5:
         raise ValueError(f"Lebedev order {order} does not integrate fourth moments (A = I/3 + 2F/15); "
                          "allowed: order >= 5 with positive weights (5, 7, 9, 11, 15, 17, ...)")
-    x, w = lebedev_rule(order)
+    try:
+        x, w = lebedev_rule(order)
+    except (NotImplementedError, ValueError):  # scipy has rules of some orders only (5, 7, 9, 11, 13, 15, ...)
+        raise ValueError(f"Lebedev order {order} is not one that SciPy provides; allowed: an odd order >= 5 with "
+                         "positive weights (5, 7, 9, 11, 15, 17, ...)") from None
     x = x.T
     if np.any(w <= 0):
         raise ValueError(
