@@ -596,6 +596,11 @@ def cyclic_figures(title: str, summary: dict, data: dict[str, pd.DataFrame], exp
         figs[fname] = _cyclic_paths(title, data, exps, measured, x)
     if len(names) <= 4:
         figs["cyclic_overview"] = _cyclic_overview(title, data, series, measured)
+    from .plot_cyclic import csr_nl_figure  # the tests with an onset block: N_L of summary.json
+
+    csr = csr_nl_figure(title, summary, names)
+    if csr is not None:
+        figs["cyclic_csr_N_L"] = csr
     return figs
 
 

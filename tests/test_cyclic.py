@@ -228,3 +228,25 @@ def test_refused(tmp_path, monkeypatch, step, needles):
     assert "Traceback" not in line and "c.yaml" in line
     for n in needles:
         assert n in line, (n, line)
+
+
+# ---------------------------------------------------------------- the CSR-N_L figure
+def test_csr_n_l_figure_draws_run_and_measurement():
+    """granlab.plot_cyclic: one filled (measured) and one open (simulated) point per test at CSR = q_cyc /
+    (2 p0), a run without onset as a run-out '>' at its step's end, N_L = 0 at the floor; no figure
+    without N_L."""
+    from granlab.plot_cyclic import N_FLOOR, csr_nl_figure
+
+    def conf(name, amp, qs):
+        return {"name": name, "initial": {"p_kPa": 150.0, "e0": 0.9},
+                "steps": [{"kind": "cyclic_triaxial", "amplitude_q_kPa": amp, "q_static_kPa": qs, "onset": {}}]}
+
+    summary = {"config": {"tests": [conf("a", 30.0, 0.0), conf("b", 36.0, 18.0)]},
+               "tests": [{"name": "a", "N_L": 0.0, "N_L_measured": 5.7, "N_end": 0.0},
+                         {"name": "b", "N_L": None, "N_end": 199.75, "N_L_measured": 2.2}]}
+    fig = csr_nl_figure("t", summary, ["a", "b"])
+    pts = [(tuple(ln.get_xdata()), tuple(ln.get_ydata()), ln.get_marker(), ln.get_markerfacecolor())
+           for ln in fig.axes[0].get_lines() if len(ln.get_xdata()) == 1]
+    assert ((N_FLOOR,), (0.1,), "o", "none") in pts and ((5.7,), (0.1,), "o", pts[0][3]) in pts
+    assert any(p[0] == (199.75,) and p[1] == (0.12,) and p[2] == ">" for p in pts)
+    assert csr_nl_figure("t", {"config": summary["config"], "tests": [{"name": "a"}]}, ["a"]) is None
