@@ -20,7 +20,8 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, BeforeValidator, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
-from .experiments import safe_load_unique, yaml_where
+from .reading import YAML_MAX_BYTES, read_yaml
+from .reading import read_text as _safe_text
 from .micromech import directions as dirs
 from .micromech import fabric as fab
 from .errors import GranlabError
@@ -986,51 +987,26 @@ def find_sand(name: str, base: Path) -> Path:
                             f"bundled sands: {', '.join(known) or 'none'}")
 
 
-def _line_col(text: str, pos: int) -> str:
-    line = text.count("\n", 0, pos) + 1
-    col = pos - (text.rfind("\n", 0, pos) + 1) + 1
-    return f"line {line}, column {col}"
+def read_text(path: Path, what: str = "file", max_bytes: int = YAML_MAX_BYTES) -> str:
+    """A file's text, read safely (granlab.reading: a regular file of at most max_bytes, UTF-8 text
+    without NUL bytes); ConfigError naming the file and what is allowed otherwise."""
+    return _safe_text(path, what, max_bytes, ConfigError)
 
 
-def read_text(path: Path, what: str = "file") -> str:
-    """A file's text, refused with its position when it is not UTF-8 text (or holds a NUL byte)."""
-    if path.is_dir():
-        raise ConfigError(f"{path}: is a folder, not a {what}")
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read {what} ({exc.strerror})") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        before = raw[:exc.start].decode("utf-8", errors="replace")
-        raise ConfigError(f"{path}: not UTF-8 text: byte 0x{raw[exc.start]:02x} at {_line_col(before, len(before))} "
-                          f"(byte {exc.start}); allowed: a UTF-8 text file") from None
-    nul = text.find("\x00")
-    if nul >= 0:
-        raise ConfigError(f"{path}: holds a NUL byte at {_line_col(text, nul)} (a binary file?); allowed: a UTF-8 "
-                          f"text file") from None
-    return text.removeprefix("\ufeff")
-
-
-def _read_yaml(path: Path) -> Any:
-    text = read_text(path, "YAML file")
-    try:
-        data = safe_load_unique(text)
-    except yaml.YAMLError as exc:
-        problem = getattr(exc, "problem", None) or "invalid syntax"
-        if isinstance(exc, yaml.reader.ReaderError):
-            problem = f"character {exc.character!r} is not allowed at {_line_col(text, exc.position)}"
-        raise ConfigError(f"{path}: not valid YAML{yaml_where(exc)}: {problem}") from None
+def _read_yaml(path: Path, what: str = "config", keys: list[str] | None = None) -> Any:
+    """The top-level mapping of a YAML file (a ``what``: config, sand file, ...), read safely
+    (granlab.reading); ConfigError naming the file, and the keys (default: a config's) it must hold."""
+    data = read_yaml(path, f"YAML {what}", ConfigError)
     if not isinstance(data, dict):
-        raise ConfigError(f"{path}: (top level): expected a YAML mapping of keys (title, sand, fabric, numerics, tests), "
-                          f"got {type(data).__name__}")
+        got = "an empty file" if data is None else type(data).__name__
+        raise ConfigError(f"{path}: (top level): not a {what}: got {got}; allowed: a YAML mapping of keys "
+                          f"({', '.join(keys or _keys_of([Config]))})")
     return data
 
 
 def load_sand(path: Path) -> Sand:
     """Read and validate a sand YAML file; ConfigError with one line per problem."""
-    data = _read_yaml(path)
+    data = _read_yaml(path, "sand file", _keys_of([Sand]))
     try:
         return Sand.model_validate(data)
     except ValidationError as err:
@@ -1049,7 +1025,10 @@ def load_config(path: str | Path) -> Config:
         except FileNotFoundError as exc:
             raise ConfigError(f"{path}: sand: {exc}") from None
         data = dict(data)
-        data["sand"] = _read_yaml(sp)
+        try:
+            data["sand"] = _read_yaml(sp, "sand file", _keys_of([Sand]))
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: sand: {exc}") from None
         source = f"{path} (sand from {sp})"
     else:
         source = str(path)

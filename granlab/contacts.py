@@ -22,11 +22,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from .analysis.anisotropy import ContactSet
-from .experiments import column_floats, read_csv_rows, yaml_where
+from .experiments import column_floats, read_csv_rows
 from .errors import GranlabError
+from .reading import read_yaml
 
 KIND = {"n_x": "-", "n_y": "-", "n_z": "-", "f_n": "force", "ft_x": "force", "ft_y": "force", "ft_z": "force",
         "l_x": "length", "l_y": "length", "l_z": "length", "id_1": "id", "id_2": "id"}
@@ -41,27 +41,49 @@ class ContactFileError(GranlabError, ValueError):
 
 
 def load_mapping(path: str | Path) -> dict:
-    """A contact-file mapping (YAML with columns, units, flip_sign), checked for its keys."""
+    """A contact-file mapping (YAML with columns, units, flip_sign), read safely (granlab.reading) and
+    checked for its keys and their types."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ContactFileError(f"{path}: cannot read mapping file ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        raise ContactFileError(f"{path}: mapping is not valid YAML{yaml_where(exc)}") from None
+    data = read_yaml(path, "YAML column mapping", ContactFileError)
     if not isinstance(data, dict):
-        raise ContactFileError(f"{path}: mapping must be a YAML mapping with keys columns, units, flip_sign")
+        got = "an empty file" if data is None else type(data).__name__
+        raise ContactFileError(f"{path}: (top level): not a column mapping: got {got}; allowed: a YAML mapping "
+                               f"with keys columns, units, flip_sign")
     bad = set(data) - {"columns", "units", "flip_sign"}
     if bad:
-        raise ContactFileError(f"{path}: unknown key {sorted(bad)[0]!r}; allowed: columns, units, flip_sign")
+        raise ContactFileError(f"{path}: unknown key {sorted(bad, key=str)[0]!r}; allowed: columns, units, flip_sign")
+    _mapping_parts(data, str(path))
     return data
 
 
+_PART_TYPES = {  # key of a mapping: (its type, what it holds); every value inside is text
+    "columns": (dict, "a mapping of quantity: column name (quote a name that reads as a number)"),
+    "units": (dict, "a mapping of quantity: unit (forces N, kN, mN; lengths mm, m, um)"),
+    "flip_sign": (list, "a list of quantities"),
+}
+
+
+def _checked_part(mapping: dict, key: str, src: str):
+    """mapping[key] (None where absent), refused where it is not of the form _PART_TYPES gives."""
+    value = mapping.get(key)
+    if value is None:
+        return None
+    kind, allowed = _PART_TYPES[key]
+    if not isinstance(value, kind):
+        raise ContactFileError(f"{src}: {key}: got {type(value).__name__}; allowed: {allowed}")
+    for k, v in (value.items() if kind is dict else enumerate(value)):
+        if not isinstance(v, str):
+            where = f"{key}.{k}" if kind is dict else f"{key}[{k}]"
+            raise ContactFileError(f"{src}: {where}: got {type(v).__name__}, not text; allowed: {allowed}")
+    return value
+
+
 def _mapping_parts(mapping: dict, src: str) -> tuple[dict | None, dict, set]:
-    """(columns, units, flip_sign) of a mapping, every quantity named checked against KIND."""
-    columns = mapping.get("columns") or None
-    units = dict(mapping.get("units") or {})
-    flips = set(mapping.get("flip_sign") or [])
+    """(columns, units, flip_sign) of a mapping, their types checked and every quantity named checked
+    against KIND."""
+    columns = _checked_part(mapping, "columns", src) or None
+    units = dict(_checked_part(mapping, "units", src) or {})
+    flips = set(_checked_part(mapping, "flip_sign", src) or [])
     for q in list(columns or {}) + list(units) + list(flips):
         if q not in KIND:
             raise ContactFileError(f"{src}: unknown quantity {q!r}; allowed: {', '.join(KIND)}")
@@ -143,9 +165,9 @@ def load_contacts(path: str | Path, mapping: dict | None = None, source: str | N
     path = Path(path)
     src = source or str(path)
     columns, units, flips = _mapping_parts(mapping or {}, src)
-    if not path.is_file():
+    if not path.exists():
         raise ContactFileError(f"{path}: contact file not found")
-    rows, lines = read_csv_rows(path, ContactFileError)
+    rows, lines = read_csv_rows(path, ContactFileError, "contact CSV")
     if len(rows) < 2:
         raise ContactFileError(f"{path}: needs a header line and at least one contact row")
     cmap = _column_map(path, [h.strip() for h in rows[0]], columns)

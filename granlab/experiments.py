@@ -4,48 +4,19 @@ unit conversion, sign flips).  Errors name the file, the row and the column."""
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import yaml
 
 from .errors import GranlabError
+from .reading import CSV_MAX_BYTES, YAML_MAX_BYTES, read_text, read_yaml
+from .reading import safe_load_unique, yaml_where  # noqa: F401 - where other modules found them
 
 if TYPE_CHECKING:  # pandas only where a measurement is read
     import pandas as pd
 
-
-def yaml_where(exc: yaml.YAMLError) -> str:
-    """' at line L, column C' of a YAML parse error ('' where the parser gives no mark)."""
-    mark = getattr(exc, "problem_mark", None)
-    return f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-
-
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """PyYAML's safe loader, refusing a key given twice in one mapping (PyYAML keeps the last silently)."""
-
-
-def _mapping_unique(loader, node, deep=False):
-    seen = {}
-    for key_node, _ in node.value:
-        if key_node.tag == "tag:yaml.org,2002:merge" or not isinstance(key_node, yaml.ScalarNode):
-            continue
-        key = loader.construct_object(key_node, deep=deep)
-        if key in seen:
-            raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key {key!r} (first given at line {seen[key] + 1}); allowed: each key once "
-                            f"in a mapping", key_node.start_mark)
-        seen[key] = key_node.start_mark.line
-    return loader.construct_mapping(node, deep=deep)
-
-
-_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_unique)
-
-
-def safe_load_unique(text: str):
-    """yaml.safe_load that refuses duplicate keys (a yaml.YAMLError with the line of the second one)."""
-    return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
 
 QUANTITIES = {
     # name: kind of unit
@@ -62,19 +33,20 @@ class ExperimentError(GranlabError, ValueError):
     """One line naming the file (and row and column where it applies)."""
 
 
-def read_csv_rows(path: Path, error: type[Exception]) -> tuple[list[list[str]], list[int]]:
+def read_csv_rows(path: Path, error: type[Exception], what: str = "CSV file") -> tuple[list[list[str]], list[int]]:
     """The rows of a CSV file that are neither blank nor comments ('#'), and their line numbers in
-    the file; a file that cannot be read as CSV raises ``error`` naming it."""
+    the file; a file that cannot be read as CSV (granlab.reading's checks: a regular UTF-8 text file of
+    at most CSV_MAX_BYTES) raises ``error`` naming it."""
+    rd = csv.reader(io.StringIO(read_text(path, what, CSV_MAX_BYTES, error), newline=""))
+    rows, lines = [], []
     try:
-        with open(path, newline="") as fh:
-            rd = csv.reader(fh)
-            rows, lines = [], []
-            for r in rd:
-                if r and any(t.strip() for t in r) and not r[0].lstrip().startswith("#"):
-                    rows.append(r)
-                    lines.append(rd.line_num)
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise error(f"{path}: cannot read as CSV ({exc})") from None
+        for r in rd:
+            if r and any(t.strip() for t in r) and not r[0].lstrip().startswith("#"):
+                rows.append(r)
+                lines.append(rd.line_num)
+    except csv.Error as exc:
+        raise error(f"{path}: line {rd.line_num}: cannot read as CSV ({exc}); allowed: comma-separated "
+                    f"values") from None
     return rows, lines
 
 
@@ -98,9 +70,9 @@ def load_experiment(path: str | Path, columns: dict | None = None, units: dict |
                     flip_sign: list | None = None) -> tuple[pd.DataFrame, dict]:
     """Read an experiment CSV into granlab quantities.  Returns (data, metadata)."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise ExperimentError(f"{path}: experiment file not found")
-    rows, lines = read_csv_rows(path, ExperimentError)
+    rows, lines = read_csv_rows(path, ExperimentError, "experiment CSV")
     if not rows:
         raise ExperimentError(f"{path}: empty file (no header line)")
     header = [h.strip() for h in rows[0]]
@@ -135,15 +107,8 @@ def load_experiment(path: str | Path, columns: dict | None = None, units: dict |
         out[q] = vals
     meta = {}
     side = path.with_suffix(".yaml")
-    if side.is_file():
-        try:
-            meta = safe_load_unique(side.read_text()) or {}
-        except yaml.YAMLError as exc:
-            problem = getattr(exc, "problem", None)
-            raise ExperimentError(f"{side}: sidecar is not valid YAML{yaml_where(exc)}"
-                                  + (f": {problem}" if problem else "")) from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ExperimentError(f"{side}: cannot read the sidecar as UTF-8 text ({exc})") from None
+    if side.exists():
+        meta = read_yaml(side, "YAML sidecar", ExperimentError, YAML_MAX_BYTES) or {}
         if not isinstance(meta, dict):
             raise ExperimentError(f"{side}: sidecar must be a YAML mapping of test conditions")
     import pandas as pd  # only where a measurement is read

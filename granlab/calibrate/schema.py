@@ -190,7 +190,10 @@ def _starting_sand(spec: CalibrationConfig, src: str, base_dir: Path, run_cfg: C
         sp = C.find_sand(spec.sand, base_dir)
     except FileNotFoundError as exc:
         raise C.ConfigError(f"{src}: sand: {exc}") from None
-    sand_data = C._read_yaml(sp)
+    try:
+        sand_data = C._read_yaml(sp, "sand file", C._keys_of([C.Sand]))
+    except C.ConfigError as exc:
+        raise C.ConfigError(f"{src}: sand: {exc}") from None
     C.load_sand(sp)  # one-line errors of the sand file itself
     return sand_data, _shown(sp)
 
@@ -310,7 +313,7 @@ def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Pr
     """Read and check a calibration config; load its run config, sand and experiments."""
     path = Path(path)
     src = str(path)
-    data = C._read_yaml(path)
+    data = C._read_yaml(path, "calibration config", C._keys_of([CalibrationConfig]))
     try:
         spec = CalibrationConfig.model_validate(data)
     except ValidationError as err:
