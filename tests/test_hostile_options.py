@@ -55,7 +55,8 @@ REFUSED = {
     "reference_rule_unknown": (["--reference-rule", "nope"], ["--reference-rule: unknown direction rule 'nope'",
                                                               RULES]),
     "rule_unknown": (["--rule", "nope"], ["--rule: unknown direction rule 'nope'", RULES]),
-    "rule_lebedev_order_missing": (["--rule", "lebedev_6"], ["--rule: Order n=6 not available", RULES]),
+    "rule_lebedev_order_missing": (["--rule", "lebedev_6"], ["--rule: Lebedev order 6 is not one that SciPy provides",
+                                                             "allowed: an odd order >= 5"]),
     # in range, but more increments than the config's budget: named by the option, not '<config>'
     "d_eps_over_budget": (["--d-eps", "1e-7"], ["case.yaml: --d-eps 1e-07: numerics.d_eps", "max_increments = 5000",
                                                 "allowed: d_eps >= 4e-07"]),
@@ -162,3 +163,29 @@ def test_a_reference_that_stops_is_one_line_and_leaves_no_folder(tmp_path, runne
     [line] = res.stderr.rstrip("\n").split("\n")
     assert line == "t1: the reference (lebedev_23, d_eps 6.25e-05) did not complete: step 1: stopped here", line
     assert _tree(tmp_path) == ["case.yaml"]
+
+
+# ------------------------------------------------------------------ granlab fabric
+FABRIC_BAD = {
+    "friction_huge": (["--friction", "1e300"], "--friction: 1e+300; allowed: (0, 10]"),
+    "void_ratio_huge": (["--void-ratio", "1e300"], "--void-ratio: 1e+300; allowed: (0, 5]"),
+    "volume_tiny": (["--volume", "1e-300"], "--volume: 1e-300; allowed: (1e-12, 1e+30] (mm^3)"),
+    "kc_zeta_huge": (["--kc-zeta", "1e300"], "--kc-zeta: 1e+300; allowed: (0, 5]"),
+    "kc_alpha_nan": (["--kc-alpha", "nan"], "--kc-alpha: nan; allowed: (0, 1e+06]"),
+    "stress_huge": (["--stress", "1e308,1e308,1e308"], "each in [-1e+06, 1e+06]"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(FABRIC_BAD))
+def test_fabric_option_refused_before_anything(name, tmp_path, monkeypatch, runner):
+    """Each fabric option out of its range: one line naming it and its range, exit 2, no warning, and no
+    folder made (the options are checked before the contacts are read or --out is touched)."""
+    monkeypatch.chdir(tmp_path)
+    args, needle = FABRIC_BAD[name]
+    (tmp_path / "c.csv").write_text("n_x,n_y,n_z,f_n\n1,0,0,1\n")
+    before = sorted(p.name for p in tmp_path.rglob("*"))
+    r = runner.invoke(app, ["fabric", "c.csv", "--out", "o", *args])
+    lines = r.output.strip().splitlines()
+    assert r.exit_code == 2 and len(lines) == 1 and needle in lines[0], r.output
+    assert "Warning" not in r.output and "Traceback" not in r.output
+    assert sorted(p.name for p in tmp_path.rglob("*")) == before

@@ -150,3 +150,16 @@ def test_name_too_long(tmp_path, args):
     line = _one_line(r, 2)
     assert line.startswith("--out: the name xxxx") and "300 bytes" in line and "at most 255" in line, line
     assert sorted(os.listdir(tmp_path)) == before
+
+
+def test_full_disk_fabric(tmp_path, small_disk):
+    """fabric writes fabric.json and fabric.csv into a staging folder and moves them whole: on a full disk
+    neither a partial fabric.json nor a lock is left."""
+    rows = ["n_x,n_y,n_z,f_n,ft_x,ft_y,ft_z"] + [f"{x},{y},{z},1,0,0,0"
+                                                 for x, y, z in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (0.6, 0.8, 0))]
+    (tmp_path / "c.csv").write_text("\n".join(rows) + "\n")
+    assert CliRunner().invoke(app, ["fabric", str(tmp_path / "c.csv"), "--out", str(tmp_path / "ok")]).exit_code == 0
+    _fill(small_disk, 2048)
+    r = CliRunner().invoke(app, ["fabric", str(tmp_path / "c.csv"), "--out", str(small_disk / "f")])
+    assert "bytes free" in _one_line(r, 1)
+    assert sorted(os.listdir(small_disk)) == ["filler"]

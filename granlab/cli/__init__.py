@@ -49,6 +49,7 @@ class _OneLineErrors(TyperGroup):
 
 app = typer.Typer(
     cls=_OneLineErrors,
+    rich_markup_mode=None,  # help as plain text: units in brackets ([kPa]) are not taken for markup
     add_completion=False,
     no_args_is_help=True,
     help="granlab: element tests with the CH micromechanical sand model (SANISAND-type contact law).\n\n"

@@ -49,7 +49,8 @@ def _check_rule(option: str, name: str) -> None:
     try:
         get_rule(name)
     except (ValueError, NotImplementedError) as exc:
-        raise InputError(f"{option}: {str(exc).rstrip('.')}; allowed: {_RULES}") from None
+        why = str(exc).rstrip(".")
+        raise InputError(f"{option}: {why}" + ("" if "allowed:" in why else f"; allowed: {_RULES}")) from None
 
 
 def _check_with(cfg: C.Config, where: str, **num) -> None:

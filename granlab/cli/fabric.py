@@ -11,7 +11,12 @@ import typer
 
 from ..analysis import anisotropy as an
 from ..errors import InputError
-from ._common import made_out_dir
+
+
+MAX_STRESS_KPA = 1e6
+BOUNDS = {  # option: (lower bound, exclusive; upper bound; unit)
+    "--volume": (1e-12, 1e30, "mm^3"), "--friction": (0.0, 10.0, "-"), "--void-ratio": (0.0, 5.0, "-"),
+    "--kc-alpha": (0.0, 1e6, "K_c in kPa at p' = 1 kPa"), "--kc-zeta": (0.0, 5.0, "-")}
 
 
 def _parse_stress(text: str) -> np.ndarray:
@@ -20,9 +25,10 @@ def _parse_stress(text: str) -> np.ndarray:
     except ValueError:
         raise InputError(f"--stress: {text!r} is not a list of numbers; allowed: S11,S22,S33[,S23,S13,S12] "
                          f"in kPa") from None
-    if len(v) not in (3, 6) or not all(math.isfinite(x) for x in v):
+    if len(v) not in (3, 6) or not all(math.isfinite(x) and abs(x) <= MAX_STRESS_KPA for x in v):
         raise InputError(f"--stress: {text!r} has {len(v)} values; allowed: 3 (principal) or 6 (Voigt 11,22,33,"
-                         "23,13,12) finite values in kPa, compression positive")
+                         f"23,13,12) values in kPa, each in [-{MAX_STRESS_KPA:g}, {MAX_STRESS_KPA:g}], compression "
+                         f"positive")
     sig = an.voigt_to_tensor(np.array(v))
     if not np.trace(sig) > 0:
         raise InputError(f"--stress: {text!r} has p' = {np.trace(sig) / 3:.4g} kPa; allowed: p' > 0 "
@@ -31,14 +37,11 @@ def _parse_stress(text: str) -> np.ndarray:
 
 
 def _check_options(volume, friction, void_ratio, kc_alpha, kc_zeta) -> None:
-    if volume is not None and not (math.isfinite(volume) and volume > 0):
-        raise InputError(f"--volume: {volume} mm^3; allowed: > 0")
-    if friction is not None and not (math.isfinite(friction) and friction > 0):
-        raise InputError(f"--friction: {friction}; allowed: mu > 0")
-    if void_ratio is not None and not (math.isfinite(void_ratio) and void_ratio > 0):
-        raise InputError(f"--void-ratio: {void_ratio}; allowed: e > 0")
-    if not (math.isfinite(kc_alpha) and math.isfinite(kc_zeta) and kc_alpha > 0 and kc_zeta > 0):
-        raise InputError(f"--kc-alpha/--kc-zeta: {kc_alpha}, {kc_zeta}; allowed: both > 0")
+    for option, v in (("--volume", volume), ("--friction", friction), ("--void-ratio", void_ratio),
+                      ("--kc-alpha", kc_alpha), ("--kc-zeta", kc_zeta)):
+        low, top, unit = BOUNDS[option]
+        if v is not None and not (math.isfinite(v) and low < v <= top):
+            raise InputError(f"{option}: {v:g}; allowed: ({low:g}, {top:g}] ({unit})")
 
 
 def fabric(
@@ -63,12 +66,14 @@ def fabric(
     Prints a table (units in the last column) and writes fabric.json and fabric.csv.
     Exit code 2 for bad input (nothing is written)."""
     from ..contacts import load_contacts, load_mapping
-    from ..io import fabric_table, write_fabric
+    from ..io import check_out_dir, fabric_table, publish_files, staged_output, write_fabric
 
     out = out or Path("outputs") / f"{contacts.stem}_fabric"
-    with made_out_dir(out, on_any_error=True):  # created up front, taken away again on a refusal
-        _check_options(volume, friction, void_ratio, kc_alpha, kc_zeta)
-        sig = _parse_stress(stress) if stress is not None else None
+    _check_options(volume, friction, void_ratio, kc_alpha, kc_zeta)
+    sig = _parse_stress(stress) if stress is not None else None
+    check_out_dir(out)
+    # written into a staging folder and moved into place whole; a refusal leaves nothing new
+    with staged_output(out, publish=publish_files) as staged:
         mapping = load_mapping(columns) if columns is not None else None
         cs, extra = load_contacts(contacts, mapping, source=str(columns) if columns else None)
         stress_source = "given (--stress)" if sig is not None else None
@@ -84,7 +89,8 @@ def fabric(
             results = an.analyse_networks(cs, sig, extra["ids"], friction, void_ratio, by_network, kc_alpha, kc_zeta)
         except an.AnisotropyError as exc:
             raise InputError(f"{contacts}: {exc}") from None
-        write_fabric(out, results, str(contacts), sig, stress_source, friction, void_ratio, kc_alpha, kc_zeta)
+        write_fabric(staged.stage, results, str(contacts), sig, stress_source, friction, void_ratio, kc_alpha,
+                     kc_zeta)
     typer.echo(f"{contacts}: {cs.fn.size} contacts; stress {stress_source or 'not given (no K, q/p)'}")
     for line in fabric_table(results):
         typer.echo(line)
