@@ -10,7 +10,7 @@ import typer
 
 from .. import config as C
 from ..errors import InputError
-from ._common import load, made_out_dir
+from ._common import load
 
 _NUM = C.NumericsConfig.model_fields
 _RULES = _NUM["rule"].description.split(": ", 1)[-1]  # the rules the schema takes, in words
@@ -94,7 +94,7 @@ def convergence(
     import json
 
     from ..analysis.convergence import Sweep, fastest_under, report_markdown, study, work_precision_figure
-    from ..io import check_out_dir
+    from ..io import check_out_dir, publish_files, staged_output
 
     if not 1 <= repeats <= REPEATS_MAX:
         raise InputError(f"--repeats: {repeats}; allowed: 1 to {REPEATS_MAX} (each repeat reruns the whole sweep)")
@@ -123,16 +123,18 @@ def convergence(
     for d in (reference_d_eps, 2 * reference_d_eps):
         _check_with(cfg, _where(config, "--reference-d-eps", reference_d_eps, True), d_eps=d,
                     step_control="fixed", rule=reference_rule)
-    # made once every option is checked, taken away again where the study stops (or is interrupted)
-    with made_out_dir(out, on_any_error=True):
+    # locked and made once every option is checked; written into a staging folder and moved into place
+    # when the study is done, so a stop, an interrupt or a full disk leaves the earlier folder or nothing
+    with staged_output(out, publish=publish_files) as staged:
         df, refs = study(cfg, sw, log=typer.echo)
         best = fastest_under(df, target)
-        df.to_csv(out / "convergence.csv", index=False, float_format="%.6g")
-        (out / "reference.json").write_text(json.dumps(refs, indent=2))
-        (out / "report.md").write_text(report_markdown(df, refs, target, reference_rule))
+        st = staged.stage
+        df.to_csv(st / "convergence.csv", index=False, float_format="%.6g")
+        (st / "reference.json").write_text(json.dumps(refs, indent=2))
+        (st / "report.md").write_text(report_markdown(df, refs, target, reference_rule))
         for t in df["test"].unique():
             fig = work_precision_figure(df, t)
-            fig.savefig(out / f"work_precision_{t}.png", dpi=130)
+            fig.savefig(st / f"work_precision_{t}.png", dpi=130)
     typer.echo(f"fastest setting with max errors of q and e <= {target:g}:")
     for _, r in best.iterrows():
         typer.echo(f"  {r['test']}: rule {r['rule']}, {_step(r)}, equilibrium_tol {r['equilibrium_tol']:g}: "
