@@ -24,7 +24,6 @@ in a panel beside it where the config names one.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import sys
@@ -39,6 +38,7 @@ from matplotlib.lines import Line2D
 from .experiments import load_experiment
 from .micromech.critical_state import critical_void_ratio
 from .parameters import default
+from .results import load_run
 
 LABELS = {
     "eps_a": "axial strain ε_a [%]", "eps_v": "volumetric strain ε_v [%] (compression +)",
@@ -87,11 +87,9 @@ def release(fig) -> None:
 
 # ------------------------------------------------------------------ loading
 def load_results(result_dir: str | Path) -> tuple[dict, dict[str, pd.DataFrame]]:
-    """(summary.json as a dict, test name -> its CSV as a DataFrame) of a folder written by granlab run."""
-    result_dir = Path(result_dir)
-    summary = json.loads((result_dir / "summary.json").read_text())
-    data = {t["name"]: pd.read_csv(result_dir / t["csv"], comment="#") for t in summary["tests"]}
-    return summary, data
+    """(summary.json as a dict, test name -> its CSV as a DataFrame) of a folder written by granlab run,
+    checked by :func:`granlab.results.load_run` (one-line ResultError where it is not one)."""
+    return load_run(result_dir)
 
 
 def load_experiments(summary: dict, extra: list[Path] | None = None) -> dict[str, pd.DataFrame]:

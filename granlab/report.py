@@ -6,8 +6,9 @@ in the headers), every figure of ``granlab plot`` (PNG embedded as base64 data U
 stands alone), the model's references and the formulation options in force (both from
 summary.json: ``references`` and the canonical ``config``).
 
-Pure functions build the parts; ``write_report`` is the one writer. Bad input raises
-``ReportError`` (one line) before anything is written.
+Pure functions build the parts; ``write_report`` is the one writer. The result folder is read
+and checked by :func:`granlab.results.load_run` (the same checks as ``granlab plot``); bad input
+raises a one-line ``ResultError`` or ``ReportError`` before anything is written.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from __future__ import annotations
 import base64
 import html
 import io
-import json
 import os
 from pathlib import Path
 
@@ -51,32 +51,6 @@ class ReportError(GranlabError, ValueError):
 
 
 # ------------------------------------------------------------------ input checks
-def read_run(result_dir: str | Path) -> tuple[dict, dict]:
-    """(summary, data) of a folder written by granlab run; ReportError where it is not one."""
-    import pandas as pd
-
-    result_dir = Path(result_dir)
-    f = result_dir / "summary.json"
-    if not f.is_file():
-        raise ReportError(f"{result_dir}: no summary.json (not a folder written by granlab run)")
-    try:
-        summary = json.loads(f.read_text())
-        tests = summary["tests"]
-        names = [(t["name"], t["csv"]) for t in tests]
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise ReportError(f"{f}: not a granlab summary ({type(exc).__name__}: {exc})") from None
-    data = {}
-    for name, csv in names:
-        p = result_dir / csv
-        if not p.is_file():
-            raise ReportError(f"{p}: missing (named by {f} for test {name})")
-        try:
-            data[name] = pd.read_csv(p, comment="#")
-        except (OSError, ValueError) as exc:
-            raise ReportError(f"{p}: cannot read as CSV ({exc})") from None
-    return summary, data
-
-
 def check_out(out: str | Path) -> None:
     """ReportError unless the folder out exists or can be created (nothing is created here)."""
     out = Path(out)
@@ -281,12 +255,14 @@ def write_report(result_dir: str | Path, out: str | Path | None = None, pdf: boo
     """Write report.html (and report.pdf) into out (default: result_dir). Every check and every
     figure comes before the first byte is written."""
     from .experiments import ExperimentError
-    from .plot import load_experiments, programme_figures
+    from .results import load_run
 
     result_dir = Path(result_dir)
     out = Path(out) if out is not None else result_dir
-    summary, data = read_run(result_dir)
+    summary, data = load_run(result_dir)
     check_out(out)
+    from .plot import load_experiments, programme_figures  # matplotlib: once the results are read
+
     try:
         exps = load_experiments(summary)
     except ExperimentError as exc:

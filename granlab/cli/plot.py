@@ -19,17 +19,16 @@ def plot(
     pdf: bool = typer.Option(False, "--pdf", help="Also write PDF files."),
 ):
     """Plot the results of RESULT_DIR with the experiments its tests name (markers)."""
-    from ..plot import load_experiments, load_results, programme_figures, save
+    from ..results import check_folder, load_run
 
-    if not (result_dir / "summary.json").is_file():
-        raise InputError(f"{result_dir}: no summary.json (not a folder written by granlab run)")
+    check_folder(result_dir)
     fig_dir = out or result_dir / "figures"
-    with made_out_dir(fig_dir):
-        try:
-            summary, data = load_results(result_dir)
-        except (KeyError, TypeError, ValueError, OSError) as exc:
-            raise InputError(f"{result_dir / 'summary.json'}: not a summary written by granlab run "
-                             f"({type(exc).__name__}: {exc}); allowed: the folder of a granlab run") from None
+    # the folder is made first (an --out that cannot be is named before the results are read) and
+    # taken away again where a check of the results (granlab.results) refuses them
+    with made_out_dir(fig_dir, on_any_error=True):
+        summary, data = load_run(result_dir)
+        from ..plot import load_experiments, programme_figures, save  # matplotlib: once the results are read
+
         exps = load_experiments(summary, experiments)
         try:
             paths = save(programme_figures(summary, data, exps), fig_dir, pdf=pdf)
