@@ -115,6 +115,11 @@ def _link_outside(d):
     (d / "t1.csv").symlink_to(outside)
 
 
+def _link_loop(d):
+    (d / "t1.csv").unlink()
+    (d / "t1.csv").symlink_to("t1.csv")
+
+
 def _fifo(d):
     (d / "t1.csv").unlink()
     os.mkfifo(d / "t1.csv")
@@ -184,6 +189,8 @@ REFUSED = {
                          ["tests[0].csv", "'/etc/passwd' leads outside", "allowed: a CSV file inside"]),
     "csv_link_outside": Case(_link_outside, "summary.json",
                              ["tests[0].csv", "'t1.csv' leads outside", "allowed: a CSV file inside"]),
+    "csv_link_loop": Case(_link_loop, "summary.json", ["tests[0].csv", "cannot be followed",
+                                                      "allowed: a CSV file inside"]),
     "csv_not_text": Case(entry(csv=7), "summary.json", ["tests[0].csv: got 7", "allowed: text"]),
     "name_not_a_test_name": Case(entry(name="$t1"), "summary.json",
                                  ["tests[0].name: got text '$t1'", "allowed: a test name"]),
@@ -207,9 +214,10 @@ def runner():
     return CliRunner()
 
 
-@pytest.mark.parametrize("command", ["plot", "report"])
+@pytest.mark.parametrize("command", ["plot", "plot --out", "report"])
 @pytest.mark.parametrize("name", list(REFUSED), ids=list(REFUSED))
 def test_refused_before_anything_is_drawn(name, command, valid_run, tmp_path, runner):
+    """plot --out: into new folders (new/figures), which are taken away again."""
     case = REFUSED[name]
     if case.edit is _fifo and not hasattr(os, "mkfifo"):
         pytest.skip("no named pipes here")
@@ -219,7 +227,8 @@ def test_refused_before_anything_is_drawn(name, command, valid_run, tmp_path, ru
     before = _tree(tmp_path)
 
     t0 = time.perf_counter()
-    res = runner.invoke(app, [command, str(d)])
+    out = ["--out", str(tmp_path / "new" / "figures")] if command == "plot --out" else []
+    res = runner.invoke(app, [command.split()[0], str(d)] + out)
     wall = time.perf_counter() - t0
 
     assert res.exit_code == 2, res.output
