@@ -51,24 +51,6 @@ class ReportError(GranlabError, ValueError):
 
 
 # ------------------------------------------------------------------ input checks
-def check_out(out: str | Path) -> None:
-    """ReportError unless the folder out exists or can be created (nothing is created here)."""
-    out = Path(out)
-    if out.exists():
-        if not out.is_dir():
-            raise ReportError(f"--out {out}: exists and is not a folder")
-        if not os.access(out, os.W_OK):
-            raise ReportError(f"--out {out}: folder not writable")
-        return
-    parent = out.absolute().parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir():
-        raise ReportError(f"--out {out}: cannot be created ({parent} is not a folder)")
-    if not os.access(parent, os.W_OK):
-        raise ReportError(f"--out {out}: cannot be created ({parent} is not writable)")
-
-
 # ------------------------------------------------------------------ parts (pure)
 def _fmt(v, fmt):
     if v is None or (isinstance(v, float) and not np.isfinite(v)):
@@ -255,12 +237,13 @@ def write_report(result_dir: str | Path, out: str | Path | None = None, pdf: boo
     """Write report.html (and report.pdf) into out (default: result_dir). Every check and every
     figure comes before the first byte is written."""
     from .experiments import ExperimentError
+    from .io import check_out_dir, publish_files, staged_output
     from .results import load_run
 
     result_dir = Path(result_dir)
     out = Path(out) if out is not None else result_dir
+    check_out_dir(out)
     summary, data = load_run(result_dir)
-    check_out(out)
     from .plot import load_experiments, programme_figures  # matplotlib: once the results are read
 
     try:
@@ -269,13 +252,11 @@ def write_report(result_dir: str | Path, out: str | Path | None = None, pdf: boo
         raise ReportError(str(exc)) from None
     pngs = figure_pngs(programme_figures(summary, data, exps), dpi=dpi)
     page = html_page(summary, pngs, data, source=str(result_dir))
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ReportError(f"--out {out}: cannot be created ({exc.strerror})") from None
-    paths = [out / "report.html"]
-    paths[0].write_text(page, encoding="utf-8")
-    if pdf:
-        paths.append(out / "report.pdf")
-        write_pdf(summary, pngs, paths[1], data)
+    names = ["report.html"] + (["report.pdf"] if pdf else [])
+    # locked, written into a staging folder and moved into place: the earlier report or the new one
+    with staged_output(out, publish=publish_files) as staged:
+        (staged.stage / "report.html").write_text(page, encoding="utf-8")
+        if pdf:
+            write_pdf(summary, pngs, staged.stage / "report.pdf", data)
+    paths = [out / n for n in names]
     return paths

@@ -163,3 +163,37 @@ def test_full_disk_fabric(tmp_path, small_disk):
     r = CliRunner().invoke(app, ["fabric", str(tmp_path / "c.csv"), "--out", str(small_disk / "f")])
     assert "bytes free" in _one_line(r, 1)
     assert sorted(os.listdir(small_disk)) == ["filler"]
+
+
+@pytest.fixture(scope="module")
+def run_folder(tmp_path_factory):
+    d = tmp_path_factory.mktemp("run")
+    cfg = d / "c.yaml"
+    cfg.write_text(BASE)
+    assert CliRunner().invoke(app, ["run", str(cfg), "--out", str(d / "r")]).exit_code == 0
+    return d / "r"
+
+
+@pytest.mark.parametrize("command", ["plot", "report"])
+def test_plot_and_report_refused_while_the_folder_is_written(run_folder, command):
+    """plot (into RESULT_DIR/figures) and report (into RESULT_DIR) hold the run folder's lock: while
+    another granlab command holds it, they are refused and change nothing."""
+    before = sorted(str(p.relative_to(run_folder)) for p in run_folder.rglob("*"))
+    with folder_lock(run_folder):
+        r = CliRunner().invoke(app, [command, str(run_folder)])
+    assert "in use by another granlab command" in _one_line(r, 2)
+    assert sorted(str(p.relative_to(run_folder)) for p in run_folder.rglob("*")) == before
+
+
+@pytest.mark.parametrize("command", ["plot", "report"])
+def test_plot_and_report_name_too_long(run_folder, tmp_path, command):
+    r = CliRunner().invoke(app, [command, str(run_folder), "--out", str(tmp_path / LONG)])
+    assert "300 bytes" in _one_line(r, 2)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_full_disk_report(run_folder, small_disk):
+    _fill(small_disk, 4096)
+    r = CliRunner().invoke(app, ["report", str(run_folder), "--out", str(small_disk / "rep")])
+    assert "bytes free" in _one_line(r, 1)
+    assert sorted(os.listdir(small_disk)) == ["filler"]

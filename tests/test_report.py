@@ -124,7 +124,8 @@ def test_report_bad_input_one_line_exit_2_nothing_written(run_dir, tmp_path):
     before = sorted(p.name for p in run_dir.iterdir())
     r = runner.invoke(app, ["report", str(run_dir), "--out", str(blocker / "sub")])
     assert r.exit_code == 2
-    assert len(r.output.strip().splitlines()) == 1 and "cannot be created" in r.output
+    line = r.output.strip()
+    assert len(line.splitlines()) == 1 and line.startswith("--out: ") and "no folder can be made under it; allowed:" in line
     assert sorted(p.name for p in run_dir.iterdir()) == before and blocker.read_text() == "x"
     # a summary.json that is not one
     bad = tmp_path / "bad"
