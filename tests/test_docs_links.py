@@ -49,3 +49,17 @@ def test_every_readme_section_exists():
     assert cited  # configs/config.py name README sections by title
     missing = sorted(f"{where}: README, {title!r}" for title, where in cited if title not in heads)
     assert not missing, missing
+
+
+def test_docs_index_lists_every_page():
+    """docs/README.md names every Markdown page under docs/ (by a link, or by a glob pattern in
+    backquotes), and every page it links exists."""
+    index = (REPO / "docs" / "README.md").read_text(encoding="utf-8")
+    linked = set(re.findall(r"\]\(([^)#]+\.md)\)", index))
+    patterns = re.findall(r"`([^`]*\*[^`]*\.md)`", index)
+    pages = sorted(p.relative_to(REPO / "docs").as_posix() for p in (REPO / "docs").rglob("*.md")
+                   if p.name != "README.md")
+    unlisted = [p for p in pages if p not in linked and not any(Path(p).match(g) for g in patterns)]
+    assert not unlisted, unlisted
+    broken = [ln for ln in linked if not (REPO / "docs" / ln).resolve().exists()]
+    assert not broken, broken
