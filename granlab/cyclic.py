@@ -98,8 +98,9 @@ def cycling_start(cycle: np.ndarray) -> int:
     return int(back[-1] + 1) if back.size else 0
 
 
-def measured_onset(df, q_static: float, thresholds: dict | None = None) -> Onset:
-    """The onset of a measured record (a DataFrame of eps_a, q_kPa, cycle and ru or u_kPa, p_kPa)."""
+def measured_cycling(df) -> dict:
+    """The cycling of a measured record (a DataFrame of eps_a, q_kPa, cycle and ru or u_kPa, p_kPa) from its
+    first row of cycling: arrays N (its cycle column), eps_a, q_kPa and ru (None without pore pressure)."""
     i0 = cycling_start(df["cycle"].to_numpy(float))
     d = df.iloc[i0:]
     if "ru" in d:
@@ -108,7 +109,14 @@ def measured_onset(df, q_static: float, thresholds: dict | None = None) -> Onset
         ru = d["u_kPa"].to_numpy(float) / float(d["p_kPa"].iloc[0])
     else:
         ru = None
-    return onset(d["cycle"], d["eps_a"], d["q_kPa"], ru, q_static, thresholds, FLOW_EPS_MEASURED)
+    return dict(N=d["cycle"].to_numpy(float), eps_a=d["eps_a"].to_numpy(float), q_kPa=d["q_kPa"].to_numpy(float),
+                ru=ru)
+
+
+def measured_onset(df, q_static: float, thresholds: dict | None = None) -> Onset:
+    """The onset of a measured record (a DataFrame of eps_a, q_kPa, cycle and ru or u_kPa, p_kPa)."""
+    c = measured_cycling(df)
+    return onset(c["N"], c["eps_a"], c["q_kPa"], c["ru"], q_static, thresholds, FLOW_EPS_MEASURED)
 
 
 def read_measured_onset(path: str | Path, q_static: float, thresholds: dict | None = None) -> Onset:
@@ -131,8 +139,9 @@ def onset_spec(cfg, test) -> dict | None:
     return None
 
 
-def run_onset(rows: list[dict], spec: dict) -> Onset | None:
-    """The onset of a run from its rows (with the N column) and its ``onset_spec``; None without rows of the step."""
+def run_cycling(rows: list[dict], spec: dict) -> dict | None:
+    """The cycling of a run from its rows (with the N column) and its ``onset_spec``, from the state its step
+    started at: arrays N, eps_a, q_kPa and ru (None without pore pressure); None without rows of the step."""
     k = spec["step"]
     idx = [i for i, r in enumerate(rows) if r["step"] == k]
     if not idx:
@@ -142,7 +151,15 @@ def run_onset(rows: list[dict], spec: dict) -> Onset | None:
     sel0 = sel[0]
     ru = None if "u_kPa" not in sel0 else (col["u_kPa"] - col["u_kPa"][0]) / col["p_kPa"][0]
     col["N"][0] = 0.0  # the row before the step: N = 0 (an earlier cyclic step's N otherwise)
-    return onset(col["N"], col["eps_a"], col["q_kPa"], ru, spec["q_static_kPa"], spec["thresholds"])
+    return dict(N=col["N"], eps_a=col["eps_a"], q_kPa=col["q_kPa"], ru=ru)
+
+
+def run_onset(rows: list[dict], spec: dict) -> Onset | None:
+    """The onset of a run from its rows (with the N column) and its ``onset_spec``; None without rows of the step."""
+    c = run_cycling(rows, spec)
+    if c is None:
+        return None
+    return onset(c["N"], c["eps_a"], c["q_kPa"], c["ru"], spec["q_static_kPa"], spec["thresholds"])
 
 
 def summary(res) -> dict:

@@ -94,7 +94,11 @@ def write_best_sand(problem: Problem, row: dict, out: Path, state_line: str) -> 
         f"# best: {best}; objective ({problem.spec.objective}, curves "
         f"{', '.join(f'{c}: {w:g}' for c, w in problem.spec.curves.items())}"
         + (f"; undrained {', '.join(f'{c}: {w:g}' for c, w in problem.spec.undrained_curves.items())}"
-           if problem.spec.undrained_curves is not None else "") + f") = {row['objective']:.6g}",
+           if problem.spec.undrained_curves is not None else "")
+        + (f"; cyclic {', '.join(f'{c}: {w:g}' for c, w in problem.spec.cyclic_curves.items())}"
+           if problem.spec.cyclic_curves is not None else "")
+        + (f"; test weights {', '.join(f'{t}: {w:g}' for t, w in problem.spec.test_weights.items())}"
+           if problem.spec.test_weights is not None else "") + f") = {row['objective']:.6g}",
         f"# at generation {row['generation']}, candidate {row['index']}; {state_line}",
         f"# tests: {', '.join(problem.test_names)} (run config {problem.spec.run_config});",
         f"# numerics of the calibration: rule {problem.base.numerics.rule}, d_eps {problem.base.numerics.d_eps:g}",
@@ -135,8 +139,9 @@ def write_best_fit(problem: Problem, row: dict, out: Path, pdf: bool = False) ->
     fit = out / "best_fit"
     fit.mkdir(parents=True, exist_ok=True)
     cfg = config_with(problem, values)
-    # each test on its own curves (undrained_curves for the undrained tests where given)
-    curves = {t.name: list(curves_of(problem.spec, t)) for t in cfg.tests}
+    # each test on its own curves (undrained_curves for the undrained tests where given); a cyclic test on none
+    # (its summary entry has N_L run and measured; N_L and ru_N are not curves in eps_a)
+    curves = {t.name: [] if t.name in problem.onsets else list(curves_of(problem.spec, t)) for t in cfg.tests}
     prog = run_programme(cfg, out=fit, curves=curves,
                          experiments=problem.experiments,
                          extra={"calibration": {"config": problem.path, "objective": row["objective"],

@@ -6,12 +6,18 @@ A calibration config names the sand to start from, the run config whose tests
 objective, the CMA-ES settings and an optional numerics override.  Errors are
 :class:`granlab.config.ConfigError`: one line per problem naming the file, the
 field and the allowed range.
+
+Cyclic tests (a ``cyclic_triaxial`` step with an ``onset`` block) are scored on
+``cyclic_curves`` (N_L, ru_N; granlab/calibrate/objective.py), monotonic ones on
+``curves`` (or ``undrained_curves``); ``test_weights`` weighs the tests in the
+objective.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from dataclasses import field as dc_field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -21,6 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .. import config as C
 
 CURVES = ("q_kPa", "sigma_ratio", "eps_v", "e", "p_kPa", "u_kPa")
+CYCLIC_CURVES = ("N_L", "ru_N")  # the error of log10 N_L, the NRMSE of r_u against N up to the measured onset
 
 
 def free_parameters(model: type[BaseModel] = C.SandParameters) -> tuple[str, ...]:
@@ -82,6 +89,12 @@ class CalibrationConfig(_Strict):
     undrained_curves: dict[str, float] | None = Field(
         None, description="curve -> weight >= 0 for the tests with an undrained step (default: curves), "
                           "e.g. {q_kPa: 1.0, p_kPa: 1.0}: a calibration on drained and undrained tests together")
+    cyclic_curves: dict[str, float] | None = Field(
+        None, description="curve -> weight >= 0 for the cyclic tests (a cyclic_triaxial step with an onset block); "
+                          "curves: N_L (error of log10 N_L), ru_N (NRMSE of r_u against N up to the measured onset); "
+                          "needed where a cyclic test is fitted, e.g. {N_L: 1.0, ru_N: 1.0}")
+    test_weights: dict[str, float] | None = Field(
+        None, description="test name -> weight >= 0 of its per-test objective (default 1 for every test)")
     objective: Literal["mean_nrmse", "paper"] = Field(
         "mean_nrmse", description="mean_nrmse (mean over tests of the weighted mean NRMSE) or paper "
                                   "(sqrt of the weighted sum of squared normalised differences)")
@@ -128,6 +141,7 @@ class Problem:
     sand_path: str
     params: tuple[Parameter, ...]
     experiments: dict                   # test name -> DataFrame of the measurement
+    onsets: dict = dc_field(default_factory=dict)  # cyclic test name -> granlab.cyclic.Onset of its measurement
 
     @property
     def names(self) -> list[str]:
@@ -232,34 +246,57 @@ def _free_parameter(name: str, ps: ParameterSpec, src: str, sand_values: dict, s
     return Parameter(name, float(ps.lower), float(ps.upper), ps.scale, float(start))
 
 
-def _curve_problems(spec: CalibrationConfig, src: str) -> list[str]:
-    """One line per unknown curve or bad weight, or for no weight > 0 (curves, undrained_curves)."""
+def _weight_problems(src: str, field: str, weights: dict[str, float], names: tuple[str, ...], unknown: str,
+                     hint: str = "", one_positive: bool = True) -> list[str]:
+    """One line per unknown name or bad weight of a name -> weight field, or where it is empty, or (one_positive)
+    where no weight is > 0."""
     errors = []
-    for field, curves in (("curves", spec.curves), ("undrained_curves", spec.undrained_curves)):
-        if curves is None:
-            continue
-        for cname, w in curves.items():
-            if cname not in CURVES:
-                errors.append(f"{src}: {field}.{cname}: unknown curve; allowed: {', '.join(CURVES)}")
-            elif not (math.isfinite(w) and w >= 0):
-                errors.append(f"{src}: {field}.{cname}: weight {w:g}; allowed: [0, inf)")
-        if curves and sum(w for w in curves.values() if math.isfinite(w) and w > 0) <= 0:
-            errors.append(f"{src}: {field}: every weight is zero; allowed: at least one weight > 0")
-        if not curves:
-            errors.append(f"{src}: {field}: empty; allowed: one or more of {', '.join(CURVES)} with weights")
+    for name, w in weights.items():
+        if names is not None and name not in names:
+            errors.append(f"{src}: {field}.{name}: unknown {unknown}; allowed: {', '.join(names)}{hint}")
+        elif not (math.isfinite(w) and w >= 0):
+            errors.append(f"{src}: {field}.{name}: weight {w:g}; allowed: [0, inf)")
+    if one_positive and weights and sum(w for w in weights.values() if math.isfinite(w) and w > 0) <= 0:
+        errors.append(f"{src}: {field}: every weight is zero; allowed: at least one weight > 0")
+    if not weights:
+        errors.append(f"{src}: {field}: empty; allowed: one or more of {', '.join(names)} with weights")
     return errors
 
 
+def _curve_problems(spec: CalibrationConfig, src: str) -> list[str]:
+    """One line per unknown curve or bad weight, or for no weight > 0 (curves, undrained_curves, cyclic_curves)."""
+    errors = []
+    for field, curves, names in (("curves", spec.curves, CURVES), ("undrained_curves", spec.undrained_curves, CURVES),
+                                 ("cyclic_curves", spec.cyclic_curves, CYCLIC_CURVES)):
+        if curves is not None:
+            cyclic_here = names is CURVES and any(c in CYCLIC_CURVES for c in curves)
+            hint = f" ({', '.join(CYCLIC_CURVES)} go in cyclic_curves)" if cyclic_here else ""
+            errors += _weight_problems(src, field, curves, names, "curve", hint)
+    return errors
+
+
+def is_cyclic(test) -> bool:
+    """Whether a test has a cyclic_triaxial step (scored on cyclic_curves, never on curves)."""
+    return any(s.kind == "cyclic_triaxial" for s in test.steps)
+
+
 def _curves_field(spec: CalibrationConfig, test) -> str:
-    """The config field whose curves score a test: undrained_curves for a test with an undrained step
-    where the config gives them, else curves."""
+    """The config field whose curves score a test: cyclic_curves for a cyclic test; undrained_curves for a
+    test with an undrained step where the config gives them; else curves."""
+    if is_cyclic(test):
+        return "cyclic_curves"
     undrained = any(getattr(s, "drainage", "drained") == "undrained" for s in test.steps)
     return "undrained_curves" if undrained and spec.undrained_curves is not None else "curves"
 
 
 def curves_of(spec: CalibrationConfig, test) -> dict[str, float]:
     """The weighted curves (weight > 0) a test is scored on (`_curves_field`)."""
-    return {c: w for c, w in getattr(spec, _curves_field(spec, test)).items() if w > 0}
+    return {c: w for c, w in (getattr(spec, _curves_field(spec, test)) or {}).items() if w > 0}
+
+
+def weight_of_test(spec: CalibrationConfig, name: str) -> float:
+    """The weight of a test's objective in the calibration's (test_weights; default 1)."""
+    return float((spec.test_weights or {}).get(name, 1.0))
 
 
 def _chosen_tests(spec: CalibrationConfig, src: str, run_cfg: C.Config, rc_path: Path, errors: list[str]) -> list:
@@ -285,28 +322,88 @@ def _chosen_tests(spec: CalibrationConfig, src: str, run_cfg: C.Config, rc_path:
     return chosen
 
 
-def _measurements(spec: CalibrationConfig, src: str, run_cfg: C.Config, chosen: list,
-                  errors: list[str]) -> dict[str, pd.DataFrame]:
-    """test name -> measured curves of each chosen monotonic test, with every weighted curve measured."""
+MEASURED_COLUMNS = {"N_L": ("cycle", "eps_a", "q_kPa"), "ru_N": ("cycle", "eps_a", "q_kPa", "ru")}
+
+
+def _cyclic_problems(spec: CalibrationConfig, src: str, test, where: str, df: pd.DataFrame, errors: list[str]):
+    """The measured onset (granlab.cyclic.Onset) of a cyclic test that cyclic_curves can score: its cyclic step has
+    an onset block, its measurement the columns of its weighted curves (MEASURED_COLUMNS; ru may be u_kPa over
+    the first p_kPa) and an onset; else None and one line in errors naming the cyclic_curves field refused."""
+    from ..cyclic import label, measured_onset
+
+    if spec.cyclic_curves is None:
+        errors.append(f"{src}: cyclic_curves: not given, and test {test.name!r} is cyclic; allowed: cyclic_curves "
+                      f"with weights of {', '.join(CYCLIC_CURVES)}, e.g. {{N_L: 1.0, ru_N: 1.0}}")
+        return None
+    wanted = [c for c in curves_of(spec, test) if c in CYCLIC_CURVES]  # unknown ones: _curve_problems
+    field = f"cyclic_curves.{wanted[0]}" if len(wanted) == 1 else "cyclic_curves"
+    k, step = next((j, s) for j, s in enumerate(test.steps) if s.kind == "cyclic_triaxial")
+    if getattr(step, "onset", None) is None:
+        errors.append(f"{src}: {field}: test {test.name!r} has no onset block in its cyclic_triaxial step "
+                      f"({where}.steps[{k}].onset); allowed: a stress-controlled cyclic_triaxial step with onset: {{}} "
+                      f"(docs/cyclic.md)")
+        return None
+    if "ru_N" in wanted and step.drainage != "undrained":
+        errors.append(f"{src}: cyclic_curves.ru_N: test {test.name!r} cycles {step.drainage} ({where}.steps[{k}]."
+                      f"drainage), with no pore pressure; allowed: ru_N on undrained cyclic tests, N_L on any")
+        return None
+    has = lambda col: col in df or (col == "ru" and {"u_kPa", "p_kPa"} <= set(df))  # noqa: E731
+    for c in wanted:
+        missing = [col for col in MEASURED_COLUMNS[c] if not has(col)]
+        if missing:
+            errors.append(f"{src}: cyclic_curves.{c}: the experiment of test {test.name!r} has no "
+                          f"{', '.join(missing)}; allowed: a record with {', '.join(MEASURED_COLUMNS[c])} (ru, or "
+                          f"u_kPa and p_kPa; docs/cyclic.md)")
+            return None
+    thresholds = step.onset.model_dump()
+    got = measured_onset(df, step.q_static_kPa, thresholds)
+    if got.N_L is None:
+        crit = ", ".join([label(key, v) for key, v in thresholds.items() if v is not None] + ["flow instability"])
+        errors.append(f"{src}: {field}: the experiment of test {test.name!r} reaches no onset ({crit}) in its "
+                      f"{got.N_end:g} cycles; allowed: a record that reaches its onset (N_L and ru_N are scored "
+                      f"against the measured N_L)")
+        return None
+    return got
+
+
+def _test_weight_problems(spec: CalibrationConfig, src: str, chosen: list) -> list[str]:
+    """One line per test_weights entry that names no fitted test or has a bad weight, or for no weight > 0."""
+    if spec.test_weights is None:
+        return []
+    names = tuple(t.name for t in chosen)
+    errors = _weight_problems(src, "test_weights", spec.test_weights, names, "test (not fitted)", one_positive=False)
+    if not errors and sum(weight_of_test(spec, n) for n in names) <= 0:
+        errors.append(f"{src}: test_weights: every fitted test has weight zero; allowed: at least one weight > 0")
+    return errors
+
+
+def _measurements(spec: CalibrationConfig, src: str, run_cfg: C.Config, rc_path: Path, chosen: list,
+                  errors: list[str]) -> tuple[dict[str, pd.DataFrame], dict]:
+    """(test name -> measured curves of each chosen test, with every weighted curve measured; cyclic test name ->
+    its measured onset)."""
     from ..experiments import load_experiment
 
     experiments: dict[str, pd.DataFrame] = {}
+    onsets: dict = {}
     for t in chosen:
-        wanted = [c for c in curves_of(spec, t) if c in CURVES]
-        field = _curves_field(spec, t)
-        if any(s.kind == "cyclic_triaxial" for s in t.steps):
-            errors.append(f"{src}: tests: test {t.name!r} is cyclic; allowed: monotonic tests (curves single-valued "
-                          f"in eps_a)")
-            continue
         ex = t.experiment
         df, _ = load_experiment(run_cfg.experiment_path(t), ex.columns, ex.units, ex.flip_sign)
+        if is_cyclic(t):
+            where = f"{rc_path}: tests[{[x.name for x in run_cfg.tests].index(t.name)}]"
+            got = _cyclic_problems(spec, src, t, where, df, errors)
+            if got is not None:
+                onsets[t.name] = got
+            experiments[t.name] = df
+            continue
+        wanted = [c for c in curves_of(spec, t) if c in CURVES]
+        field = _curves_field(spec, t)
         for c in wanted:
             if c not in df:
                 have = [k for k in CURVES if k in df]
                 errors.append(f"{src}: {field}.{c}: the experiment of test {t.name!r} has no {c}; allowed: "
                               f"{', '.join(have) or 'none'}")
         experiments[t.name] = df
-    return experiments
+    return experiments, onsets
 
 
 def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Problem:
@@ -327,7 +424,8 @@ def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Pr
               if (p := _free_parameter(name, ps, src, sand_values, sand_path, errors)) is not None]
     errors += _curve_problems(spec, src)
     chosen = _chosen_tests(spec, src, run_cfg, rc_path, errors)
-    experiments = _measurements(spec, src, run_cfg, chosen, errors)
+    experiments, onsets = _measurements(spec, src, run_cfg, rc_path, chosen, errors)
+    errors += _test_weight_problems(spec, src, chosen)
     if errors:
         raise C.ConfigError("\n".join(errors))
     # the base run config: starting sand, selected tests, numerics override
@@ -335,4 +433,4 @@ def load_calibration(path: str | Path, numerics_extra: dict | None = None) -> Pr
                                 sand=sand_data, numerics={**(spec.numerics or {}), **(numerics_extra or {})},
                                 tests=list(experiments))
     return Problem(path=src, spec=spec, base=base, sand_data=sand_data, sand_path=sand_path,
-                   params=tuple(params), experiments=experiments)
+                   params=tuple(params), experiments=experiments, onsets=onsets)
