@@ -240,7 +240,7 @@ def test_cyclic_calibration_recovers_a_known_set(tmp_path, runner):
     with the sand's own e_ref = 0.9495 and h = 1222.5 (N_L 3.7-7.7 cycles), from (0.96, 2000), 90 evaluations:
     each free parameter within 5 % of its box (normalised coordinates; h on a log scale).  Measured: e_ref
     2.7 % and h 0.6 % of their boxes off at this seed (3.5 % and 0.3 % at seed 1); 60 evaluations leave e_ref
-    5.1 % off, so the budget is what the tolerance needs, not more.  About 60 s."""
+    5.1 % off, so the budget is what the tolerance needs, not more.  50-75 s."""
     from granlab.cli import app
 
     cal = make_cyclic_case(tmp_path, E_REF_H, RECOVERY_TESTS, optimizer={"budget": 90})
