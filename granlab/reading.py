@@ -19,6 +19,8 @@ from typing import Any
 
 import yaml
 
+from .errors import GranlabError
+
 # Limits of what granlab reads (each refusal names the limit it met)
 YAML_MAX_BYTES = 2_000_000  # a config, sand, calibration, column mapping or sidecar (the largest config is 10 kB)
 CSV_MAX_BYTES = 200_000_000  # an experiment or contact CSV (a million contacts of 12 columns)
@@ -97,7 +99,7 @@ def read_text(path: str | Path, what: str, max_bytes: int, error: type[Exception
 
 
 # ------------------------------------------------------------------------------------------ YAML
-class YAMLLimitError(yaml.YAMLError):
+class YAMLLimitError(GranlabError, yaml.YAMLError):
     """A YAML file beyond a limit of the loader: ``problem`` what, ``allowed`` the limit, ``problem_mark``
     where."""
 
