@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Robustness sweep: many parameter sets, every loading path, count what fails and why.
 
-    python benchmarks/robustness_sweep.py [--sets 1024] [--scales kn_over_fn none]
+    python benchmarks/robustness_sweep.py [--sets 1024] [--scales kn_over_fn none] [--design protocols]
         [--workers 2] [--seed 2026] [--out outputs/robustness] [--report docs/robustness.md] [--redo-stops]
 
-Designs (scrambled Sobol points, seeded):
+Designs (scrambled Sobol points, seeded), ``--design table2`` (the default, the committed sweeps):
   * ``karlsruhe``: over the bounds of configs/calibrate_karlsruhe.yaml (log scale where it
     says so), the other parameters from its start sand; half of the sets;
   * ``hostun``, ``cambria``: each parameter of the paper's Table 2 set between x/3 and 3x
@@ -15,7 +15,13 @@ are those of the scale (H_BOUNDS).  Every set runs seven paths (PATHS) whose ini
 ratio is placed relative to the set's own critical state line.  Results go to
 ``<out>/results.csv`` (one row per set x path, appended as they come, so an interrupted
 sweep resumes where it stopped) and a Markdown report: the failure rate per path, per
-hardening scale and per reason, the NaN count, and the slowest runs.
+hardening scale and per reason, the NaN count, the monotonic runs slower than SLOW_PER_PERCENT
+increments per percent of axial strain, and the slowest runs.
+
+``--design protocols`` (``protocol_design``): half of the sets over the boxes of every
+configs/calibrate_*.yaml (k_rR and n_e where a protocol frees them), the other half around every
+committed calibrated sand of the scale's hardening law (configs/sands/*calibrated*.yaml, each
+parameter between x/1.5 and 1.5x): where the committed sands live.
 """
 
 from __future__ import annotations
@@ -68,7 +74,11 @@ def scale_params(scale: str) -> dict:
     name, _, memory = scale.partition("+")
     return {"hardening_scale": name, "hardening_memory": memory or "none"}
 COLUMNS = ("scale", "design", "set", "path", "status", "reason_class", "reason", "wall_s", "increments",
-           "rollbacks", "nan", "params")
+           "rollbacks", "nan", "params", "eps_a_end")
+MONOTONIC = ("drained_dense_p400", "drained_loose_p100", "undrained_compression_p200", "undrained_extension_p200",
+             "true_triaxial_b0.5_p200", "constant_p_p200")  # the paths of one monotonic step
+SLOW_PER_PERCENT = 300  # a monotonic run taking more increments than this per percent of axial strain is slow
+# (its strain counted as one percent at the least: a run that liquefies at 0.01 % in 30 increments is not)
 
 
 E0_RANGE = (0.35, 1.2)  # the initial void ratios the sweep uses: e0 = ratio x e_c(p0) clipped to this
@@ -159,6 +169,77 @@ def design(n_sets: int, scale: str, seed: int) -> list[tuple[str, int, dict]]:
     return out
 
 
+# the "protocols" design (--design protocols): every committed calibration protocol's box and the
+# neighbourhood of every committed calibrated sand of the scale's law, read from the configs, so
+# that a protocol or a calibrated sand committed later joins it by construction
+PROTOCOLS = sorted((ROOT / "configs").glob("calibrate_*.yaml"))
+CALIBRATED = sorted(C.REPO_SANDS.glob("*calibrated*.yaml"))
+NEIGHBOURHOOD = 1.5  # a calibrated sand's neighbourhood: each parameter between x / this and x times this
+
+
+def _law(par: dict) -> str:
+    """The sweep scale (law and memory, 'm_kr_over_fn+reversal') of a sand's parameters."""
+    from granlab.parameters import default
+
+    scale = par.get("hardening_scale", default("hardening_scale"))
+    memory = par.get("hardening_memory", default("hardening_memory"))
+    return scale + ("" if memory == "none" else f"+{memory}")
+
+
+def _sobol(n: int, dims: int, seed: int) -> np.ndarray:
+    import warnings
+
+    from scipy.stats import qmc
+
+    with warnings.catch_warnings():  # a group's share of the sets is seldom a power of 2
+        warnings.simplefilter("ignore", UserWarning)
+        return qmc.Sobol(dims, scramble=True, seed=seed).random(n) if n > 0 else np.zeros((0, dims))
+
+
+def protocol_design(n_sets: int, scale: str, seed: int) -> list[tuple[str, int, dict, dict]]:
+    """(design, index, sand parameters, fabric) for n_sets sets: half of them shared among the boxes of
+    every configs/calibrate_*.yaml (its free parameters, k_rR and n_e included where it frees them,
+    the others from its start sand; h over the protocol's box for the default law, whose units it is
+    in, else over H_BOUNDS), the other half among the neighbourhoods (x / NEIGHBOURHOOD to x
+    NEIGHBOURHOOD, log-uniform, clipped to CLIP) of every committed calibrated sand whose hardening
+    law is the scale's.  A design is named after its file ("calibrate_karlsruhe", "karlsruhe_fine_sand_calibrated")."""
+    protos = [(f.stem, yaml.safe_load(open(f))) for f in PROTOCOLS]
+    sands = [(f.stem, yaml.safe_load(open(f))) for f in CALIBRATED]
+    sands = [(n, s) for n, s in sands if _law(s["parameters"]) == scale]
+    groups = [("box", n, d) for n, d in protos] + [("sand", n, d) for n, d in sands]
+    half = n_sets - n_sets // 2 if sands else n_sets
+    out = []
+    for g, (kind, name, doc) in enumerate(groups):
+        total, members, k = (half, len(protos), g) if kind == "box" else (n_sets - half, len(sands), g - len(protos))
+        n = total // members + (1 if k < total % members else 0)
+        if kind == "box":
+            start = yaml.safe_load(open(C.REPO_SANDS / f"{doc['sand']}.yaml"))
+            free = dict(doc["parameters"])
+            if scale != "m_kr_over_fn+reversal":
+                free["h"] = {"lower": H_BOUNDS[scale][0], "upper": H_BOUNDS[scale][1], "scale": "log"}
+            names = list(free)
+            for i, row in enumerate(_sobol(n, len(names), seed + 10 + g)):
+                par = dict(start["parameters"])
+                for pname, x in zip(names, row):
+                    lo, hi = float(free[pname]["lower"]), float(free[pname]["upper"])
+                    log = free[pname].get("scale") == "log"
+                    par[pname] = float(math.exp(math.log(lo) + x * (math.log(hi) - math.log(lo))) if log
+                                       else lo + x * (hi - lo))
+                par.update(scale_params(scale))
+                out.append((name, i, par, start.get("fabric", {}) or {}))
+        else:
+            base = doc["parameters"]
+            names = [k_ for k_ in (*TABLE2, "h") if float(base.get(k_, 0.0)) != 0.0]
+            for i, row in enumerate(_sobol(n, len(names), seed + 10 + g)):
+                par = dict(base)
+                for pname, x in zip(names, row):
+                    lo, hi = CLIP.get(pname, (0.0, 1e4))
+                    par[pname] = float(np.clip(float(base[pname]) * NEIGHBOURHOOD ** (2 * x - 1), lo, hi))
+                par.update(scale_params(scale))
+                out.append((name, i, par, doc.get("fabric", {}) or {}))
+    return out
+
+
 def critical_void_ratio(par: dict):
     """e_c(p [kPa]) of a parameter set (YAML names; paper Eq. 7)."""
     from granlab.micromech.critical_state import critical_void_ratio as e_c
@@ -168,8 +249,25 @@ def critical_void_ratio(par: dict):
 
 
 def design_fabric(dname: str) -> dict:
-    """The inherent fabric of a design's sets: that of the Table 2 sand, none for Karlsruhe."""
-    return SANDS[dname].get("fabric", {}) if dname != "karlsruhe" else {}
+    """The inherent fabric of a design's sets: that of the Table 2 sand, none for Karlsruhe; of a
+    protocol's start sand, of a calibrated sand (the "protocols" design)."""
+    if dname == "karlsruhe":
+        return {}
+    if dname in SANDS:
+        return SANDS[dname].get("fabric", {})
+    if dname.startswith("calibrate_"):
+        dname = yaml.safe_load(open(ROOT / "configs" / f"{dname}.yaml"))["sand"]
+    return yaml.safe_load(open(C.REPO_SANDS / f"{dname}.yaml")).get("fabric", {}) or {}
+
+
+DESIGNS = ("table2", "protocols")  # --design: the original one (``design``), or ``protocol_design``
+
+
+def sets_of(design_name: str, n_sets: int, scale: str, seed: int) -> list[tuple[str, int, dict, dict]]:
+    """(design, index, sand parameters, fabric) of a sweep's design."""
+    if design_name == "protocols":
+        return protocol_design(n_sets, scale, seed)
+    return [(d, i, par, design_fabric(d)) for d, i, par in design(n_sets, scale, seed)]
 
 
 def run_set(job) -> list[dict]:
@@ -187,7 +285,8 @@ def run_set(job) -> list[dict]:
             res = run_test(cfg, cfg.tests[0])
             nan = int(np.count_nonzero(~np.isfinite(res.data.drop(columns=["b"], errors="ignore").to_numpy(float))))
             row.update(status=res.status, reason=res.reason, increments=res.meta.get("increments", 0),
-                       rollbacks=res.meta.get("rollbacks", 0), nan=nan)
+                       rollbacks=res.meta.get("rollbacks", 0), nan=nan,
+                       eps_a_end=float(res.rows[-1]["eps_a"]) if res.rows else 0.0)
         except C.ConfigError as exc:  # a set the schema refuses (physics at load): counted apart
             row.update(status="refused", reason=str(exc).splitlines()[0], increments=0, rollbacks=0, nan=0)
         except Exception as exc:  # noqa: BLE001 - a crash is a finding, not the end of the sweep
@@ -203,7 +302,7 @@ def _key(r: dict) -> tuple:
 
 
 def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, log=print,
-          numerics: dict | None = None, redo_stops: bool = False) -> list[dict]:
+          numerics: dict | None = None, redo_stops: bool = False, design_name: str = "table2") -> list[dict]:
     """Run the sets of the design not yet in ``out/results.csv`` (redo_stops: instead, only the sets
     with a run stopped on the solver, ``model_limit`` false, their rows replaced)."""
     out.mkdir(parents=True, exist_ok=True)
@@ -222,10 +321,9 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
     done = {_key(r) for r in rows}
     jobs = []
     for scale in scales:
-        for dname, i, par in design(n_sets, scale, seed):
+        for dname, i, par, fabric in sets_of(design_name, n_sets, scale, seed):
             if (scale, dname, i) in done or (redo_stops and (scale, dname, i) not in redo):
                 continue
-            fabric = design_fabric(dname)
             jobs.append((scale, dname, i, par, fabric, numerics or {}))
     # interleaved (design by design, scale by scale) so that a sweep stopped early is a fair sample
     counts: dict[tuple, int] = {}
@@ -233,6 +331,11 @@ def sweep(n_sets: int, scales: list[str], seed: int, workers: int, out: Path, lo
         counts[(j[0], j[1])] = counts.get((j[0], j[1]), 0) + 1
     jobs.sort(key=lambda j: (j[2] / counts[(j[0], j[1])], j[0], j[1]))
     new_file = not path.exists()
+    if not new_file and rows and set(rows[0]) != set(COLUMNS):  # written before a column was added
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            w.writeheader()
+            w.writerows({c: r.get(c, "") or "" for c in COLUMNS} for r in rows)
     with open(path, "a", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         if new_file:
@@ -317,6 +420,7 @@ def report(rows: list[dict], command: str) -> str:
         lines.append(f"| {scale} | {st} | {kind} | {rc} | {n} |")
     if not counts:
         lines.append("| – | – | – | none | 0 |")
+    lines += economy(rows)
     slow = sorted(rows, key=lambda r: -float(r["wall_s"]))[:10]
     lines += ["", "The slowest runs:", "", "| hardening scale | design | set | path | status | time [s] | increments | rollbacks |",
               "|---|---|---|---|---|---|---|---|"]
@@ -324,6 +428,37 @@ def report(rows: list[dict], command: str) -> str:
         lines.append(f"| {r['scale']} | {r['design']} | {r['set']} | {r['path']} | {r['status']} | "
                      f"{float(r['wall_s']):.2f} | {r['increments']} | {r['rollbacks']} |")
     return "\n".join(lines) + "\n"
+
+
+def per_percent(r: dict) -> float | None:
+    """Increments per percent of axial strain of a monotonic run (its strain one percent at the least),
+    None where the row does not say
+    (a path of cycles, a row written before eps_a_end was, no strain)."""
+    try:
+        de = abs(float(r.get("eps_a_end") or "nan"))
+    except ValueError:
+        return None
+    if r["path"] not in MONOTONIC or not de > 0.0:
+        return None
+    return int(r["increments"] or 0) / max(100.0 * de, 1.0)
+
+
+def economy(rows: list[dict]) -> list[str]:
+    """The report's section on increment economy: the monotonic runs slower than SLOW_PER_PERCENT
+    increments per percent of axial strain, and those that used their budget."""
+    rated = [(r, per_percent(r)) for r in rows]
+    slow = sorted(((r, k) for r, k in rated if k is not None and k > SLOW_PER_PERCENT), key=lambda x: -x[1])
+    budget = [r for r in rows if r["path"] in MONOTONIC and "used its budget of" in (r["reason"] or "")]
+    n_rated = sum(k is not None for _, k in rated)
+    lines = ["", f"Increment economy: {len(slow)} of {n_rated} monotonic runs take more than {SLOW_PER_PERCENT} "
+             f"increments per percent of axial strain (slow); {len(budget)} used their budget of increments.", ""]
+    if slow:
+        lines += ["| hardening scale | design | set | path | status | increments | eps_a at the end [%] "
+                  "| increments per % |", "|---|---|---|---|---|---|---|---|"]
+        for r, k in slow[:20]:
+            lines.append(f"| {r['scale']} | {r['design']} | {r['set']} | {r['path']} | {r['status']} | "
+                         f"{r['increments']} | {100 * abs(float(r['eps_a_end'])):.3f} | {k:.0f} |")
+    return lines
 
 
 RECHECK_NUMERICS = (("defaults", {}), ("error_tol 1e-3", {"error_tol": 1e-3}),
@@ -362,6 +497,10 @@ def main(argv=None):
     ap.add_argument("--sets", type=int, default=1024, help="parameter sets per hardening scale")
     ap.add_argument("--scales", nargs="+", default=list(H_BOUNDS), choices=list(H_BOUNDS))
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--design", choices=DESIGNS, default="table2",
+                    help="table2: the Karlsruhe calibration box and the Table 2 sets x/3 to 3x (the committed sweeps); "
+                         "protocols: every configs/calibrate_*.yaml box and every committed calibrated sand of the "
+                         "scale's law x/1.5 to 1.5x")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--out", type=Path, default=ROOT / "outputs" / "robustness")
     ap.add_argument("--report", type=Path, default=None, help="also write the report here")
@@ -379,7 +518,7 @@ def main(argv=None):
         print(recheck_limit_points(a.recheck_limit_points))
         return
     cmd = "python benchmarks/robustness_sweep.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    rows = sweep(a.sets, a.scales, a.seed, a.workers, a.out,
+    rows = sweep(a.sets, a.scales, a.seed, a.workers, a.out, design_name=a.design,
                  numerics=({"bounds_update": "implicit", **({} if a.bounds_tol is None else {"bounds_tol": a.bounds_tol})}
                            if a.implicit_bounds else None), redo_stops=a.redo_stops)
     text = report(rows, cmd.strip())

@@ -13,6 +13,14 @@ any solver.  This happens where a very contractive set loses control at first yi
 increments of stress all map into a narrow cone of contraction, the elastic ones into the
 unloading half-plane, and the undrained extension lies in neither (docs/robustness.md).
 
+Where the step drives one strain instead (eps_a in a drained test, its lateral stresses or p
+fixed), the increments of stress it allows form a line, and the driven strain of each of its two
+senses is a number: where both have the sign opposite to the driven one, no increment of stress
+gives the driven strain (``unreached``).  This happens where dilatancy so strong that raising the
+axial stress extends the sample axially (its lateral strain growing the faster) meets a path
+driven by eps_a: the axial strain has a limit point, the stress-controlled path goes on past it
+with eps_a running back, and unloading runs eps_a back too (docs/robustness.md).
+
 ``uncovered`` measures that, stress-controlled increments only (which exist where the
 strain-controlled ones do not), and returns the covered arc and the driven direction where the
 driven direction is not covered, else None: it proves the absence, it never guesses it.
@@ -114,6 +122,66 @@ def _covered_arc(ph: list[float]):
     if starts.size != 1:
         return None
     return float(starts[0]) / 10.0, float(cover.sum()) / 10.0
+
+
+def _line(r: Restriction):
+    """(the allowed stress increment (6,), the driven strain row (6,), its target), or None where
+    the restriction is not of that form: its stress rows pure stress, its other row pure strain, one
+    of it, five stress rows of rank five."""
+    srow = np.asarray(r.stress_rows, bool)
+    if np.any(r.N[srow] != 0.0) or np.any(r.M[~srow] != 0.0) or int((~srow).sum()) != 1:
+        return None
+    _, sv, vt = np.linalg.svd(r.M[srow])
+    if int((sv > 1e-12 * max(sv.max(), 1.0)).sum()) != 5:
+        return None
+    basis = vt[5] if vt[5][int(np.argmax(np.abs(vt[5])))] > 0.0 else -vt[5]  # its largest component rising
+    return basis, r.N[~srow][0], float(np.asarray(r.b, float)[~srow][0])
+
+
+def unreached(response, r: Restriction, p_kPa: float):
+    """Where a restriction driving one strain (``_line``) cannot get it: both senses of the one
+    increment of stress it allows (the first with its largest component rising), at PROBE_SIZES of
+    p, give the driven strain of the sign opposite to the driven one, and at the largest size
+    solved both do so also beside what a zero increment of
+    stress gives (the imbalance the committed state was accepted with, to the Newton's stall: near a
+    limit point it is of the order of the small probes' images, and the largest must turn back by
+    itself).  Returns (the zero increment's driven strain, [(size relative to p, driven strain of
+    one sense, of the other), ...] for the sizes whose probes were solved, at least PROBE_AGREE,
+    every one agreeing), else None (another form of restriction, a probe giving the driven sign or
+    zero, too few solved)."""
+    line = _line(r)
+    if line is None or line[2] == 0.0:
+        return None
+    basis, row, target = line
+    try:
+        y0 = float(row @ response(0.0 * basis))
+    except ControlFailure:
+        return None
+    found = []
+    for size in PROBE_SIZES:
+        ys = []
+        for sense in (1.0, -1.0):
+            try:
+                ys.append(float(row @ response(sense * size * max(abs(p_kPa), 1.0) * basis)))
+            except ControlFailure:
+                break
+        if len(ys) < 2:
+            continue
+        if not all(np.isfinite(ys)) or any(y * target >= 0.0 for y in ys):
+            return None
+        found.append((size, ys[0], ys[1]))
+    if len(found) < PROBE_AGREE or any((y - y0) * target >= 0.0 for y in found[0][1:]):
+        return None
+    return y0, found
+
+
+STRESS_NAMES = ("sigma_1", "sigma_2", "sigma_3", "sigma_23", "sigma_13", "sigma_12")
+
+
+def free_stress(r: Restriction) -> str:
+    """The name of the largest component of the one increment of stress a restriction allows."""
+    line = _line(r)
+    return STRESS_NAMES[int(np.argmax(np.abs(line[0])))] if line is not None else "the stress"
 
 
 def stress_response(material, state, sigma: np.ndarray, D: np.ndarray, tol: float):

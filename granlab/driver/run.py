@@ -26,7 +26,7 @@ from .. import config as C
 from ..micromech import IncrementFailure, Material, MaterialError, Numerics, rate
 from ..micromech.voigt import eps_q_invariant, q_invariant
 from .control import ControlFailure, ControlInfo, Restriction, as_control, solve_mixed
-from .controllability import stress_response, uncovered
+from .controllability import free_stress, stress_response, uncovered, unreached
 from .steps import Context, StepKind, is_undrained, kind_of
 from .targets import Targets
 from ..errors import SimulationFailure
@@ -386,10 +386,13 @@ class _StepRun:
         t.stats["controllability_checks"] = t.stats.get("controllability_checks", 0) + 1
         r = self.kind.restriction(t.ctx, PROBE_INCREMENT * self.h_nom)
         try:
-            found = uncovered(stress_response(t.mat, t.state, t.ctx.sigma, t.D, t.num.control_tol), r,
-                              t.ctx.mean_stress())
+            response = stress_response(t.mat, t.state, t.ctx.sigma, t.D, t.num.control_tol)
+            found = uncovered(response, r, t.ctx.mean_stress())
+            line = unreached(response, r, t.ctx.mean_stress()) if found is None else None
         except (MaterialError, ArithmeticError, np.linalg.LinAlgError):
-            found = None
+            found = line = None
+        if line is not None:
+            return self._limit_point(stop, r, line)
         if found is None:
             return self._no_rate_solution(stop, r)
         want, start, width = found
@@ -400,6 +403,23 @@ class _StepRun:
                          f"material's stress-controlled increments give only {start:.0f} to {start + width:.0f} "
                          f"deg), however small: a loss of control under strain (a model limit of this "
                          f"parameter set, static liquefaction where the test is undrained)")
+
+    def _limit_point(self, stop: TestFailure, r, line: list) -> TestFailure:
+        """The stop with the proof that the one strain the step drives has a limit point at its committed
+        state (``controllability.unreached``: both senses of the one increment of stress the test allows
+        give that strain of the other sign), a model limit."""
+        rows, name = self.kind.driven_strains, free_stress(r)
+        y0, line = line
+        big, small = line[0][0], line[-1][0]
+        up = ", ".join(f"{y[1]:.2g}" for y in line)
+        down = ", ".join(f"{y[2]:.2g}" for y in line)
+        return self.fail(stop.q, f"{stop.reason}; {NO_CONTINUATION}: no increment of stress the test allows "
+                         f"gives the increment of {rows} it drives (the one it allows, of {big:g} down to {small:g} "
+                         f"of p, "
+                         f"gives {rows} = {up} with {name} rising and {down} with it falling, and none at all "
+                         f"{y0:.2g}), however small: "
+                         f"{rows} has a limit point on this path (past it the stress-controlled path runs "
+                         f"back in {rows}), a loss of control under strain (a model limit of this parameter set)")
 
     def _no_rate_solution(self, stop: TestFailure, r) -> TestFailure:
         """The stop with the proof that the rate problem of the step has no solution at its committed
