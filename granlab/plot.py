@@ -16,10 +16,13 @@ Layout rules (the same for 1 to 25 tests):
 - every axis has its unit; the NRMSE of each test (summary.json) is in its legend entry or
   panel title, as a percentage of the measured range.
 
-Cyclic tests: r_u at the end of each cycle and the double-amplitude axial strain per cycle
-against the number of cycles N, with the number of cycles to liquefaction N_L marked and its
-criterion stated; the q-p' paths and q-eps_a loops, one panel per test, with the measured test
-in a panel beside it where the config names one.
+Cyclic tests with an onset block (docs/cyclic.md): granlab.plot_cyclic's figures, with N and N_L
+of granlab.cyclic (the CSV's N column, summary.json's N_L): CSR-N_L, and r_u, eps_a against N,
+q-p' and q-eps_a, a panel per test beside its measurement. Other cyclic tests: r_u at the end
+of each cycle and the double-amplitude axial strain per cycle against the number of cycles N,
+with the number of cycles to liquefaction N_L marked and its criterion stated; the q-p' paths
+and q-eps_a loops, one panel per test, with the measured test in a panel beside it where the
+config names one.
 """
 
 from __future__ import annotations
@@ -219,11 +222,17 @@ def cycle_count(df: pd.DataFrame, step: dict | None = None) -> np.ndarray:
     strain control: N = cumulative |d eps_a| / (4 amplitude_eps_a) (amplitudes from the cyclic
     step; without one, the largest |q| or |eps_a| of the test). Rows before the cyclic step
     have N = 0. (The CSV's ``cycle`` column counts from extension peak to extension peak: its
-    cycle k ends at N = k - 0.25.) A measured file with a ``cycle`` column keeps its own."""
+    cycle k ends at N = k - 0.25.) A measured file with a ``cycle`` column keeps its own.
+
+    Where the CSV has the ``N`` column of ``granlab run`` (docs/cyclic.md, section 2: the phase of
+    the sinusoidal command, the N of ``granlab.cyclic``), N is that column on the cyclic step's rows,
+    0 before them and held after them; the count above is for CSVs without it."""
     step = dict(step or {})
     on = np.ones(len(df), bool)
     if "step" in df and step.get("_index") is not None:  # rows of the cyclic step (CSV step = index + 1)
         on = df["step"].to_numpy() == step["_index"] + 1
+        if "N" in df:
+            return np.maximum.accumulate(np.where(on, df["N"].to_numpy(float), 0.0))
     strain = step.get("control") == "strain"
     v = df["eps_a" if strain else "q_kPa"].to_numpy(float)
     amp = step.get("amplitude_eps_a" if strain else "amplitude_q_kPa") or np.nanmax(np.abs(v)) or 1.0
@@ -548,7 +557,8 @@ def _paper_layout(title, summary, data, exps, groups):
 # ------------------------------------------------------------------ cyclic figures
 def cyclic_series(summary: dict, name: str, df: pd.DataFrame, measured: bool = False) -> dict:
     """N, r_u, eps_a at every row; r_u at the end of each cycle; double amplitude per cycle;
-    N_L and its criterion (see ``cycle_count`` for N)."""
+    N_L and its criterion (see ``cycle_count`` for N): a run's of a test with an onset block from
+    summary.json (granlab.cyclic), else by ``cycles_to_liquefaction``."""
     if measured and "cycle" in df:
         N = df["cycle"].to_numpy(float)
     else:
@@ -557,7 +567,11 @@ def cyclic_series(summary: dict, name: str, df: pd.DataFrame, measured: bool = F
     ea = df["eps_a"].to_numpy(float)
     k_ru, ru_end = at_cycle_ends(N, ru) if ru is not None else (np.array([]), np.array([]))
     k_da, da = double_amplitude(N, ea)
-    n_l, crit = cycles_to_liquefaction(N, ru, ea)
+    t = _tsum(summary, name)
+    if not measured and "N_L" in t:
+        n_l, crit = t["N_L"], t.get("N_L_criterion") or ""
+    else:
+        n_l, crit = cycles_to_liquefaction(N, ru, ea)
     return dict(N=N, ru=ru, eps_a=ea, k_ru=k_ru, ru_end=ru_end, k_da=k_da, da=da, N_L=n_l, criterion=crit)
 
 
@@ -576,29 +590,34 @@ def _mark_nl(ax, s, c, name, handles, labels, ls=":"):
 
 def cyclic_figures(title: str, summary: dict, data: dict[str, pd.DataFrame], exps: dict[str, pd.DataFrame],
                    loose: dict[str, pd.DataFrame] | None = None) -> dict:
-    """name -> Figure of the cyclic tests: r_u and double amplitude against N, q-p' paths and q-eps_a
-    loops beside their measured tests, and an overview row per test (up to 4 tests); loose: measured
-    cyclic files of no test (granlab plot --experiments)."""
-    names = list(data)
+    """name -> Figure of the cyclic tests: those with an onset block (summary.json has their N_L) by
+    granlab.plot_cyclic (CSR-N_L, and r_u, eps_a against N, q-p', q-eps_a per test beside the measurement);
+    the others here: r_u and double amplitude against N, q-p' paths and q-eps_a loops beside their
+    measured tests, and an overview row per test (up to 4 tests); loose: measured cyclic files of no test
+    (granlab plot --experiments), drawn in the figures of the others."""
+    from .plot_cyclic import csr_nl_figure, onset_figures
+
+    figs = onset_figures(title, summary, data, exps)
+    csr = csr_nl_figure(title, summary, list(data))
+    if csr is not None:
+        figs["cyclic_csr_N_L"] = csr
+    with_onset = {t["name"] for t in summary.get("tests", []) if "N_L" in t}
+    names = [n for n in data if n not in with_onset]
+    if not names:
+        return figs
     series = {n: cyclic_series(summary, n, data[n]) for n in names}
     mseries = {n: cyclic_series(summary, n, exps[n], measured=True) for n in names
                if n in exps and _has(exps[n], "eps_a")}
     loose_series = {n: cyclic_series(summary, n, e, measured=True) for n, e in (loose or {}).items()}
     mseries.update(loose_series)
     measured = {n: mseries[n] for n in names if n in mseries}
-    figs = {}
     for fname, key_k, key_v, ylab, thr in (("cyclic_ru_N", "k_ru", "ru_end", "ru", RU_LIQUEFIED),
                                            ("cyclic_eps_da_N", "k_da", "da", "eps_a_da", DA_LIQUEFIED)):
         figs[fname] = _cyclic_against_n(title, series, measured, loose_series, key_k, key_v, ylab, thr)
     for fname, x in (("cyclic_q_p", "p_kPa"), ("cyclic_q_eps_a", "eps_a")):
-        figs[fname] = _cyclic_paths(title, data, exps, measured, x)
+        figs[fname] = _cyclic_paths(title, {n: data[n] for n in names}, exps, measured, x)
     if len(names) <= 4:
-        figs["cyclic_overview"] = _cyclic_overview(title, data, series, measured)
-    from .plot_cyclic import csr_nl_figure  # the tests with an onset block: N_L of summary.json
-
-    csr = csr_nl_figure(title, summary, names)
-    if csr is not None:
-        figs["cyclic_csr_N_L"] = csr
+        figs["cyclic_overview"] = _cyclic_overview(title, {n: data[n] for n in names}, series, measured)
     return figs
 
 

@@ -17,6 +17,7 @@ import base64
 import html
 import io
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +44,35 @@ CAPTIONS = {
     "cyclic_q_p": "Effective stress paths of the cyclic tests (the measured test beside, where named).",
     "cyclic_q_eps_a": "Stress-strain loops of the cyclic tests (the measured test beside, where named).",
     "cyclic_overview": "Cyclic tests at a glance: loops, stress path, r_u and double amplitude against N.",
+    "cyclic_csr_N_L": "Cyclic stress ratio CSR = q_cyc/(2σ'_c) against N_L, the cycles to the onset of liquefaction "
+                      "(log), of the tests with an onset block: measured filled, simulated open, coloured by e0 "
+                      "and marked by the static shear q_s; a run without onset as ▷ at the end of its step.",
 }
+_ONSET = ("One panel per test with an onset block, a row per e0 and static shear q_s, in order of CSR "
+          "(one figure per e0, numbered _1, _2, ..., where the programme has more than six rows), from the "
+          "start of cycling: simulated as a blue line, measured in grey, the onset N_L of each (summary.json, "
+          "granlab.cyclic: N counted from the cyclic step's start) as a star, filled simulated, open measured")
+_SYMLOG = ("; the strain axis is linear within the ±L % stated in the title, which holds the measured strains "
+           "(the simulated where a figure has no measurement) "
+           "up to a quarter cycle before the onset or the flow instability (below 0.4 % in the Toyoura records), "
+           "and logarithmic beyond, where the run-away after the onset reaches 15 %.")
+CAPTIONS |= {
+    "cyclic_onset_ru_N": "Excess pore pressure ratio r_u = Δu/p'0 against the number of cycles N (log axis; N "
+                         "below 0.01 drawn at 0.01). " + _ONSET + " and a vertical line (dotted simulated, "
+                         "dash-dot measured).",
+    "cyclic_onset_eps_a_N": "Axial strain since the start of cycling against N (log axis; N below 0.01 drawn at "
+                            "0.01). " + _ONSET + " and a vertical line (dotted simulated, dash-dot measured)"
+                            + _SYMLOG,
+    "cyclic_onset_q_p": "Effective stress paths q-p'. " + _ONSET + "; the measurement is drawn above the "
+                        "simulation, whose many loops would hide it.",
+    "cyclic_onset_q_eps_a": "Stress-strain loops q against the axial strain since the start of cycling. " + _ONSET
+                            + "; the measurement above the simulation" + _SYMLOG,
+}
+
+
+def caption(name: str) -> str:
+    """The caption of a figure: CAPTIONS[name], or of its name without a page number (cyclic_onset_ru_N_2)."""
+    return CAPTIONS.get(name) or CAPTIONS.get(re.sub(r"_\d+$", "", name), "")
 
 
 class ReportError(GranlabError, ValueError):
@@ -175,7 +204,7 @@ def html_page(summary: dict, pngs: dict[str, bytes], data: dict | None = None, s
     for name, png in pngs.items():
         b64 = base64.b64encode(png).decode("ascii")
         p.append(f"<figure id='fig-{esc(name)}'><img src='data:image/png;base64,{b64}' alt='{esc(name)}'>"
-                 f"<figcaption><b>{esc(name)}</b>: {esc(CAPTIONS.get(name, ''))}</figcaption></figure>")
+                 f"<figcaption><b>{esc(name)}</b>: {esc(caption(name))}</figcaption></figure>")
     p.append("<h2>Formulation options in force</h2>")
     for sec, items in formulation(summary).items():
         p.append(f"<h3>{esc(sec)}</h3><table><thead><tr><th>option</th><th>value</th><th>unit</th></tr></thead>"
@@ -227,7 +256,7 @@ def write_pdf(summary: dict, pngs: dict[str, bytes], path: Path, data: dict | No
             ax = fig.add_axes([0, 0, 1, 1 - 0.4 / (11.69 * h / w + 0.4)])
             ax.imshow(img)
             ax.axis("off")
-            fig.text(0.01, 0.99, f"{name}: {CAPTIONS.get(name, '')}", fontsize=8, va="top")
+            fig.text(0.01, 0.99, f"{name}: {caption(name)}", fontsize=8, va="top", wrap=True)
             pdf.savefig(fig)
 
 
