@@ -5,6 +5,8 @@ density) and the static shear q_s.  N_L is the run's and its measurement's from 
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 from matplotlib.legend_handler import HandlerTuple
@@ -317,8 +319,10 @@ def _page_figure(title: str, fname: str, page: list[list[dict]]):
         (ax0.set_yticks if what == "eps_a" else ax0.set_xticks)(ticks, [f"{v:g}" for v in ticks])
         note = f"; ε_a axis linear within ±{lin:g} %, logarithmic beyond"
     e0s = sorted({t["e0"] for r in page for t in r})
-    fig.suptitle(f"{title}\ne0 = {', '.join(f'{e:g}' for e in e0s)}: one panel per test, a row per static "
-                 f"shear q_s, in order of CSR = q_cyc/(2σ'_c); from the start of cycling{note}", fontsize=9)
+    text = (f"e0 = {', '.join(f'{e:g}' for e in e0s)}: one panel per test, a row per e0 and static shear q_s, in "
+            f"order of CSR = q_cyc/(2σ'_c); from the start of cycling{note}")
+    width = int(fig.get_figwidth() / 0.075)  # characters of 9 pt on a line
+    fig.suptitle("\n".join(textwrap.wrap(title, width) + textwrap.wrap(text, width)), fontsize=9)
     meas = ([Line2D([], [], ls="none", marker="o", ms=4, mfc="white", mec=MEAS)] if what in ("r_u", "eps_a")
             else [Line2D([], [], color=MEAS, lw=0.8, alpha=0.8)])
     handles = [Line2D([], [], color=SIM, lw=1.2)] + meas + [
