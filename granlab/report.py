@@ -16,6 +16,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import math
 import os
 import re
 from pathlib import Path
@@ -252,11 +253,13 @@ def write_pdf(summary: dict, pngs: dict[str, bytes], path: Path, data: dict | No
         for name, png in pngs.items():
             img = mpimg.imread(io.BytesIO(png), format="png")
             h, w = img.shape[:2]
-            fig = Figure(figsize=(11.69, 11.69 * h / w + 0.4))
-            ax = fig.add_axes([0, 0, 1, 1 - 0.4 / (11.69 * h / w + 0.4)])
+            text = f"{name}: {caption(name)}"
+            top = 0.15 + 0.15 * math.ceil(len(text) / 170)  # inches for the caption: 170 characters of 8 pt a line
+            fig = Figure(figsize=(11.69, 11.69 * h / w + top))
+            ax = fig.add_axes([0, 0, 1, 1 - top / (11.69 * h / w + top)])
             ax.imshow(img)
             ax.axis("off")
-            fig.text(0.01, 0.99, f"{name}: {caption(name)}", fontsize=8, va="top", wrap=True)
+            fig.text(0.01, 0.995, text, fontsize=8, va="top", wrap=True)
             pdf.savefig(fig)
 
 
