@@ -104,7 +104,7 @@ def summary_table(summary: dict, data: dict | None = None) -> tuple[list[str], l
         for n, d in data.items():
             if test_group(summary, n, d) == "cyclic":
                 s = cyclic_series(summary, n, d)
-                cyclic[n] = "–" if s["N_L"] is None else f"{s['N_L']:.1f} ({s['criterion']})"
+                cyclic[n] = "–" if s["N_L"] is None else f"{s['N_L']:.3g} ({s['criterion']})"
     head = (["test", "status"] + [f"NRMSE {NRMSE_NAMES.get(k, k)} [%]" for k in keys]
             + ["peak q [kPa]", "ε_a at peak [%]", "final p' [kPa]", "final e [-]"]
             + (["cycles to liquefaction N_L [-]"] if cyclic else [])
