@@ -20,21 +20,29 @@ p' = sigma'_c with the pore pressure fixed at 0 (material stage 0, elastic), sta
 drained at constant p' (axial and lateral loads ramped together), the drainage closed (every node's pore
 pressure freed: no flow out of the element), then the axial load q_s + q_cyc sin(2 pi N) (compression
 first; SJT-18 extension first, as its config) at constant cell pressure, until ru >= 0.95, a double or
-single amplitude of eps_a of 5 %, the cycle cap, or a step that does not converge (halved up to 3 times).
+single amplitude of eps_a of 5 %, the cycle cap, a step that does not converge (halved up to 3 times) or
+a run-away (eps_a changes by 0.5 % in one step): the last two are where the element no longer carries the
+load, the flow instability of a stress-controlled test (where no criterion is met first, N there counts
+as the peer's N_L, "stop" in the table).
 The void ratio after consolidation is the test's e0 (e_init found so; e0 = e_max - Dr (e_max - e_min) with
 0.977/0.597, p' = sigma'_c, q_s, q_cyc from the sidecars of experiments/toyoura_fujian_cyclic/, as the
 config). N is the sinusoidal command's, as granlab counts it (docs/cyclic.md, section 2): N = t / period,
 which is the phase of q in each leg. ru = (u - u at the start of cycling) / p' there, u = p_total - p'.
 
 --speed: one undrained cyclic test lasting some 20 cycles per tool, in process and as a whole process, at
-equal accuracy of N_L and ru against each tool's own converged reference (much finer steps): the cheapest
-setting of a ladder whose N_L lies within SPEED_TOL_N cycles and whose ru (against N, up to the onset) within
+equal accuracy of N_L and ru against each tool's own converged reference (much finer steps): the coarsest
+setting of a ladder (coarse to fine) whose N_L lies within SPEED_TOL_N cycles and whose ru (against N, up to the onset) within
 SPEED_TOL_RU of the reference; medians of --repeats interleaved runs; the ratio OpenSees / granlab.
+granlab: SJT-27 with the no-memory sand, error_tol 2e-2 .. 2e-3 against 1e-5; OpenSees: SJT-08's state at
+q_cyc = 15 kPa (``speed_setup``), 20, 40, 80 steps per cycle against 400.  In process: the run alone (the
+config read before).  Whole process: this script with --child, a fresh interpreter that imports granlab
+(the peer's child too, through benchmarks/peer_opensees.py), reads the config and runs the one test.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import statistics
 import subprocess
@@ -66,10 +74,11 @@ FLUID_BULK_KPA, FLUID_DEN, PERM, ALPHA = 2.2e6, 1.0, 1e-10, 1.5e-9  # SSPbrickUP
 PERIOD_S = 20.0  # one load cycle [s] (0.05 Hz, as the laboratory's)
 CONSOLIDATION_STEPS, SHEAR_STEPS = 10, 20  # steps of the drained ramps
 HALVINGS = 3  # a step that does not converge is halved up to this many times
+RUNAWAY = 0.005  # a step whose eps_a changes by this much ends the test: the load is no longer carried
 TOL_DISP, MAX_ITER = 1e-6, 50  # Newton: the norm of the increment of the displacements and pore pressures [m, kPa]
 STEPS, CAP = 100, 100  # default steps per cycle and cycle cap of the peer
 XYZ = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
-SPEED_TEST = {"granlab": "SJT-17", "OpenSees": "SJT-17"}  # see --speed (docs/cyclic.md, "Against OpenSees")
+SPEED_TEST = {"granlab": "SJT-27", "OpenSees": "SJT-08"}  # see --speed (docs/cyclic.md, "Against OpenSees")
 SPEED_TOL_N, SPEED_TOL_RU = 0.1, 0.02  # equal accuracy: |N_L - N_L ref| [cycles], max |ru - ru ref| [-]
 
 
@@ -200,6 +209,9 @@ def opensees_cyclic(ops, s: Setup, steps: int = STEPS, cap: float = CAP) -> Peer
         if r.ru[-1] >= 0.95 or abs(ea - r.eps_a[0]) >= 0.05 or _da(r) >= 0.05:
             r.stop = "onset"
             break
+        if abs(ea - r.eps_a[-2]) >= RUNAWAY:
+            r.stop = f"run-away at N = {r.N[-1]:.3f}"
+            break
     else:
         r.stop = f"cap of {cap:g} cycles"
     r.time_s = time.perf_counter() - t0
@@ -279,7 +291,8 @@ def table(ops, names, steps, cap) -> None:
     cfg_d, cfg_n = granlab_cfg(names=[s.name for s in ss]), granlab_cfg(NO_MEMORY, names=[s.name for s in ss])
     granlab_run(cfg_d, ss[0].name)  # load the kernels
     print(f"OpenSees ManzariDafalias (Dafalias & Manzari 2004 Toyoura), one SSPbrickUP, {steps} steps per cycle, "
-          f"cap {cap:g} cycles; N_L (criterion) or >N_end; run times in process [s]")
+          f"cap {cap:g} cycles; N_L and its criterion ('stop': N where the peer stopped carrying the load, '>N': "
+          f"no onset by N); run times in process [s]")
     print(f"{'test':<7}{'e0':>6}{'qs kPa':>7}{'qc kPa':>7} {'measured':>11} {'granlab':>11}{'t s':>7} "
           f"{'no-memory':>11}{'t s':>7} {'OpenSees':>11}{'t s':>7}  OpenSees stop")
     rows = []
@@ -290,7 +303,8 @@ def table(ops, names, steps, cap) -> None:
         o = r.onset(s)
         rows.append((s, g, n, o))
         print(f"{s.name:<7}{s.e0:>6.3f}{s.q_static_kPa:>7g}{s.q_cyc_kPa:>7g} {fmt(s.measured):>11} {fmt(g):>11}"
-              f"{tg:>7.2f} {fmt(n):>11}{tn:>7.2f} {fmt(o, r.stop.startswith('no conv')):>11}{r.time_s:>7.2f}  {r.stop}", flush=True)
+              f"{tg:>7.2f} {fmt(n):>11}{tn:>7.2f} {fmt(o, not r.stop.startswith('cap')):>11}{r.time_s:>7.2f}  "
+              f"{r.stop}", flush=True)
     for label, col in (("granlab (default sand)", 1), ("granlab (no-memory sand)", 2), ("OpenSees", 3)):
         for sub, keep in (("all", lambda s: True), ("q_s = 0", lambda s: s.q_static_kPa == 0)):
             pairs = [(n_or_end(row[col]), row[0].measured.N_L) for row in rows if keep(row[0])]
@@ -304,28 +318,35 @@ O_LADDER = (20, 40, 80)  # OpenSees: steps per cycle
 O_REF = 400
 
 
+@functools.lru_cache(maxsize=None)
 def speed_setup(tool: str) -> Setup:
-    """The test of each tool lasting some 20 cycles: granlab (no-memory sand) SJT-27 as it ran (N_L 23.7);
-    OpenSees SJT-14's state (e0 0.863, p' 132.8 kPa, q_s 0) at q_cyc = 12 kPa (its own SJT tests all end
-    within 4 cycles)."""
+    """The test of each tool lasting the nearest to 20 cycles to a converged onset: granlab (no-memory sand)
+    SJT-27 as it ran (N_L 23.7, DA); OpenSees SJT-08's state (e0 0.901, p' 150.0 kPa, q_s 30 kPa) at q_cyc = 15
+    kPa (N_L 13.2, SA; its own SJT tests end within 8 cycles, and at q_cyc = 14 kPa it stops at N = 14.2
+    without convergence)."""
     s = setups([SPEED_TEST[tool]])[0]
-    return s if tool == "granlab" else Setup(s.name, s.e0, s.p0_kPa, s.q_static_kPa, 12.0, s.first, s.measured)
+    return s if tool == "granlab" else Setup(s.name, s.e0, s.p0_kPa, s.q_static_kPa, 15.0, s.first, s.measured)
+
+
+@functools.lru_cache(maxsize=None)
+def speed_cfg(error_tol: float):
+    """granlab's config of its speed test at an error_tol (read once: the timed runs exclude the reading)."""
+    return granlab_cfg(NO_MEMORY, {"error_tol": error_tol}, [SPEED_TEST["granlab"]])
 
 
 def one(tool: str, setting, ops=None):
-    """One run of a tool's speed test: (N_L or N at its end, N array, ru array)."""
+    """One run of a tool's speed test: (N_L or N at its end, N array, ru array, the run's own time [s])."""
     s = speed_setup(tool)
     if tool == "granlab":
-        cfg = granlab_cfg(NO_MEMORY, {"error_tol": setting}, [s.name])
-        o, _, N, ru = granlab_run(cfg, s.name)
-        return n_or_end(o), N, ru
+        o, t, N, ru = granlab_run(speed_cfg(setting), s.name)
+        return n_or_end(o), N, ru, t
     r = opensees_cyclic(ops, s, setting, 40)
-    return n_or_end(r.onset(s)), np.asarray(r.N), np.asarray(r.ru)
+    return n_or_end(r.onset(s)), np.asarray(r.N), np.asarray(r.ru), r.time_s
 
 
 def errors(got, ref) -> tuple[float, float]:
     """|N_L - N_L ref| [cycles] and max |ru - ru ref| [-] at the reference's N up to the earlier N_L."""
-    (n, N, ru), (n0, N0, ru0) = got, ref
+    (n, N, ru, _), (n0, N0, ru0, _) = got, ref
     grid = N0[N0 <= min(n, n0)]
     return abs(n - n0), float(np.max(np.abs(np.interp(grid, np.maximum.accumulate(N), ru) - np.interp(grid, N0, ru0))))
 
@@ -341,7 +362,7 @@ def child(tool: str, setting: str) -> None:
     ops = load_opensees() if tool == "OpenSees" else None
     if ops is not None:
         ops.logFile(str(Path(tempfile.gettempdir()) / "opensees_cyclic.log"), "-noEcho")
-    n, _, _ = one(tool, float(setting) if tool == "granlab" else int(setting), ops)
+    n, _, _, _ = one(tool, float(setting) if tool == "granlab" else int(setting), ops)
     print(f"{tool} N_L {n:.3f}")
 
 
@@ -354,12 +375,12 @@ def speed(ops, repeats: int) -> int:
         ref = one(tool, ref_setting, ops)
         s = speed_setup(tool)
         unit = "error_tol" if tool == "granlab" else "steps per cycle"
-        print(f"{tool}: {s.name} (e0 {s.e0}, p' {s.p0_kPa} kPa, q_s {s.q_static_kPa:g} kPa, q_cyc {s.q_cyc_kPa:g} kPa); "
+        print(f"{tool}: {s.name} (e0 {s.e0}, p' {s.p0_kPa} kPa, q_s {s.q_static_kPa:g} kPa, "
+              f"q_cyc {s.q_cyc_kPa:g} kPa); "
               f"reference ({unit} {ref_setting:g}): N_L {ref[0]:.3f}")
         for setting in ladder:
-            t0 = time.perf_counter()
             got = one(tool, setting, ops)
-            t = time.perf_counter() - t0
+            t = got[3]
             dn, dru = errors(got, ref)
             ok = dn <= SPEED_TOL_N and dru <= SPEED_TOL_RU
             print(f"  {unit} {setting:<8g} N_L {got[0]:8.3f}  error of N_L {dn:.3f} cycles, of ru {dru:.4f}  "

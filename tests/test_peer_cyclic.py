@@ -45,7 +45,8 @@ def test_the_peers_N_is_granlabs_count_of_its_q():
     N, q = np.asarray(r.N), np.asarray(r.q)
     assert abs(q[0] - 18.0) < 0.5  # the static shear was applied
     legs = np.floor(2 * N + 0.5 - 1e-9).astype(int)  # reversals done: at N = 1/4, 3/4, ...
-    n_granlab = np.array([kind._phase(qi, L, s.first * (-1) ** L) for qi, L in zip(q, legs)]) - kind._phase(q[0], 0, s.first)
+    n0 = kind._phase(q[0], 0, s.first)  # granlab's N is the phase less its value at the step's start
+    n_granlab = np.array([kind._phase(qi, L, s.first * (-1) ** L) for qi, L in zip(q, legs)]) - n0
     assert np.max(np.abs(n_granlab - N)) < 0.01
     assert q[np.argmin(np.abs(N - 0.25))] == pytest.approx(18.0 - 30.0, abs=0.5)
     assert q[np.argmin(np.abs(N - 0.75))] == pytest.approx(18.0 + 30.0, abs=0.5)
