@@ -55,7 +55,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
-from peer_opensees import TOYOURA, load_opensees  # noqa: E402  (imports granlab before numpy)
+import granlab  # noqa: E402,F401  (before numpy: its BLAS single-threaded, as under the CLI)
+from peer_opensees import TOYOURA, load_opensees  # noqa: E402
 
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
