@@ -127,7 +127,7 @@ def sensitivity() -> None:
 
 
 # ------------------------------------------------------- the pair, contact by contact
-def contact_history(e0: float, eps_end: float = 3e-3, n: int = 1200):
+def contact_history(e0: float, eps_end: float = 3e-3, n: int = 1600):
     """Step the material point of the default config (bazant_oh_37) in isochoric triaxial strain
     d eps = d eps_a (1, -1/2, -1/2, 0, 0, 0) on a log-spaced grid of eps_a from 1e-8 to eps_end
     (to the last increment the material point solves).  Returns eps_a (n,), p' [kPa], q [kPa] and
@@ -186,6 +186,12 @@ def report_contacts(h: dict) -> None:
     print(f"\ne0 = {h['e0']:.3f}: lowest p' = {h['p'][i_min]:.3g} kPa at eps_a = {100 * h['eps_a'][i_min]:.4f} %, "
           f"q there {h['q'][i_min]:.3g} kPa; alpha^d = {h['ad'][0, 0]:.3f} at the start, "
           f"{h['ad'][i_min, 0]:.3f} there; alpha^b = {h['ab'][0, 0]:.3f} -> {h['ab'][i_min, 0]:.3f}")
+    print(f"  at the lowest p': mean alpha.s of the sliding directions {mobilised(h)[i_min]:.3f}, the leading "
+          f"{h['als'][i_min].max():.3f}, against alpha^d = {h['ad'][i_min, 0]:.3f}")
+    first = int(np.flatnonzero(yielded.any(axis=1))[0])
+    print(f"  first yield at eps_a = {100 * h['eps_a'][first]:.2e} %, q = {h['q'][first]:.2f} kPa, "
+          f"p' = {h['p'][first]:.1f} kPa; every sliding direction yielded by eps_a = "
+          f"{100 * h['eps_a'][np.flatnonzero(yielded[:, (th > 1) & (th < 89)].all(axis=1))[0]]:.2e} %")
     print(f"{'theta_deg':>9} {'weight':>7} {'first_yield_eps_a_%':>19} {'D_at_yield':>10} "
           f"{'alpha.s@pmin':>12} {'D@pmin':>7} {'w@pmin':>7} {'memory@pmin':>11} {'h/h_first@pmin':>14} "
           f"{'fn/fn0@pmin':>11}")
@@ -216,6 +222,37 @@ def loss_rate(h: dict) -> tuple[np.ndarray, np.ndarray]:
     ok = np.diff(eta) > 1e-9
     mid = 0.5 * (eta[1:] + eta[:-1])
     return mid[ok], -(np.diff(lnp)[ok] / np.diff(eta)[ok])
+
+
+def report_mechanism(fine_low: list[dict], coarse_low: list[dict]) -> None:
+    """The numbers of docs/undrained_cliff.md section 3: the lowest p' against e0 (where it
+    crosses 1 kPa, its slope), e_c and alpha^d at the lowest p', p'* of Eq. 7 read backwards, and
+    the Voigt-like estimate of the loss rate."""
+    cfg = config([0.8], 0.05)
+    mat = build_material(cfg, cfg.tests[0])
+    sp = mat.params
+    e = np.array([r["e0"] for r in fine_low])
+    lp = np.log([r["p_min"] for r in fine_low])
+    k = int(np.flatnonzero(lp < 0.0)[0])
+    cross = e[k - 1] + (e[k] - e[k - 1]) * lp[k - 1] / (lp[k - 1] - lp[k])
+    slope = (lp[k] - lp[k - 1]) / (e[k] - e[k - 1])
+    print(f"\nthe lowest p' (threshold {LOW_THRESHOLD} kPa) crosses 1 kPa at e0 = {cross:.4f}; d ln p'_min/d e0 = "
+          f"{slope:.0f} there (a factor {np.exp(-slope * 0.0025):.2f} per 0.0025)")
+    print("e_c [-] at p' = 150, 1, 1e-9 kPa: " + ", ".join(f"{mat.critical_void_ratio(x):.3f}" for x in (150, 1, 1e-9)))
+    for r in coarse_low:
+        if round(r["e0"], 3) in (0.70, 0.75, 0.80, 0.82, 0.84):
+            print(f"  e0 = {r['e0']:.3f}: lowest p' {r['p_min']:.4g} kPa, alpha^d there {mat.bounds(r['e0'], r['p_min'])[1]:.3f}")
+    a_c = np.tan(np.radians(sp.phi_c_deg)) - sp.m
+    for e0, a in ((0.810, 0.245), (0.815, 0.250)):
+        ec = e0 * (a_c / a) ** (1.0 / sp.n_d)
+        pstar = sp.p_ref_kPa * (np.log(sp.e_ref / ec) / sp.lambda_) ** (1.0 / sp.xi)
+        print(f"  p'* (alpha* = {a}, e0 = {e0}) = {pstar:.3g} kPa; at fixed alpha* d ln p'*/d e0 = "
+              f"{-1.0 / (sp.xi * e0 * np.log(sp.e_ref / ec)):.0f}")
+    c = sp.h * sp.m * sp.krR
+    D, W, gap = 0.12, 0.15, 0.45
+    print(f"h m k_rR = {c:.3g}; the estimate D W / (h m k_rR (alpha^b - alpha.s)) at D = {D}, w = {W}, "
+          f"alpha^b - alpha.s = {gap}: {D * W / (c * gap):.0f} per unit alpha.s; exp(-V m)/m = "
+          f"{np.exp(-sp.V * sp.m) / sp.m:.2g}; alpha^c = {a_c:.3f}")
 
 
 # --------------------------------------------------------------------- figures
@@ -328,12 +365,13 @@ def figures(table, table_low, fine, fine_low, coarse, coarse_low, hist, turn) ->
     for h, c in zip(turn, tcols):
         i = int(np.argmin(h["p"])) + 1
         ax[1].plot(h["p"][:i], mobilised(h)[:i], color=c, lw=1.8, label=f"e0 = {h['e0']:.3f}")
+        ax[1].plot(h["p"][:i], h["als"][:i].max(1), color=c, lw=0.8, ls=":")
         ax[1].plot(h["p"][:i], h["ad"][:i, 0], color=c, lw=1, ls="--")
         ax[1].plot(h["p"][i - 1], h["ad"][i - 1, 0], "o", color=c, ms=5)
     ax[1].axvline(1.0, color="k", lw=0.8, ls=":")
     ax[1].set(xscale="log", xlim=(200, 0.05), xlabel="p' [kPa] (falling along the dive)",
               ylabel="back-ratio along the slip [-]",
-              title="solid: mobilised alpha.s; dashed: alpha^d(e0, p')")
+              title="alpha.s: mean (solid), leading (dotted); alpha^d (dashed)")
     for a in ax:
         a.grid(alpha=0.3)
         a.legend(fontsize=7)
@@ -365,6 +403,7 @@ def main(argv=None) -> None:
     coarse_low = runs(COARSE, 0.05, rule="bazant_oh_21", threshold=LOW_THRESHOLD)
     print_runs(f"coarse scan, liquefaction_p_kPa = {LOW_THRESHOLD}:", coarse_low)
     jumps(coarse_low)
+    report_mechanism(fine_low, coarse_low)
     sensitivity()
     hist = [contact_history(e0) for e0 in PAIR]
     for h in hist:
@@ -372,7 +411,7 @@ def main(argv=None) -> None:
         x, y = loss_rate(h)
         print(f"  -d ln p'/d eta: {y[0]:.3g} at eta = {x[0]:.3f}, max {y.max():.3g} at eta = {x[np.argmax(y)]:.3f}")
     if not a.no_figures:
-        turn = [contact_history(e0, eps_end=1e-3, n=800) for e0 in TURN_E0]
+        turn = [contact_history(e0, eps_end=1e-3, n=1400) for e0 in TURN_E0]
         figures(table, table_low, fine, fine_low, coarse, coarse_low, hist, turn)
     print(f"\n{time.perf_counter() - t0:.1f} s")
 
