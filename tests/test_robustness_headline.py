@@ -14,10 +14,13 @@ increments such a test allows, and the stop now carries that proof (a model limi
 
 Set B uses its budget of 5000 increments by eps_a = 3 % (docs/robustness.md, "The headline sand's
 box"): not the lag of the bounding ratios (with them implicit it stalls the same way) but a band of
-increment sizes whose material Newton fails where the contractancy limit's kink is crossed by all
-the contacts on their surface together (at the same state without the limit every size solves);
-after each such failure the cut-back hold keeps the increments below the band.  It is kept here as
-an expected failure until the kink is mended.
+increment sizes whose material Newton fails where all the contacts on their surface pass together
+from the contractancy limit's bound, taken at the end of the increment, to Eq. 4's flow (at the
+same state without the limit every size solves);
+after each such failure the cut-back hold keeps the increments below the band.  (Neither the kink's
+smoothness nor the returns' warm starts are the cause; with the bound of a contact bounded at the
+start of the increment taken there, set B runs to 20 % in 2514 increments, but undrained collapses
+of tests/test_collapse.py then fail.)  It is kept here as an expected failure until that is mended.
 """
 
 import copy
@@ -107,7 +110,7 @@ def test_set_a_stops_at_a_limit_point_of_eps_a_with_its_proof():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 36, set B: the contractancy limit's kink (docs/robustness.md)")
+@pytest.mark.xfail(strict=True, reason="issue 36, set B: the contractancy limit's bound at the end of the increment (docs/robustness.md)")
 def test_set_b_completes_at_the_defaults():
     cfg = _config(SET_B)
     res = run_test(cfg, cfg.tests[0])
