@@ -5,7 +5,7 @@ sand: hostun              # configs/sands/hostun.yaml
 numerics:
   rule: bazant_oh_37      # the paper's 37 contact directions
   # increments: adaptive, local error <= 5e-3 of p, at most 0.5 % strain (the defaults;
-  # see README, "Error against run time")
+  # see docs/performance.md, "Error against run time")
 tests:
   - name: hostun_dense_p100
     omega_deg: 0          # load along the deposition direction [deg]
