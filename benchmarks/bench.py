@@ -16,7 +16,7 @@ Prints medians (and min/max) of wall time over repeats, measured in one run:
      the cost grows linearly, and each rule's cost per direction relative to bazant_oh_37;
  (5) with --accuracy: the time-integration error of (1) against the same rule at fixed
      increments of 6.25e-5 (RMS and max of q relative to max |q_ref|, of e relative to the
-     range of e_ref), the figures of the README's convergence table.
+     range of e_ref), the figures of the convergence table of docs/performance.md.
 Every line gives wall-clock medians and, in brackets, the CPU time of the process (less
 sensitive to other load on a shared machine); (1) also runs the general (uncompiled)
 increment solver in the same process, for the ratio.
