@@ -20,17 +20,11 @@ import pytest
 
 from granlab.cli import app
 
+from .test_bad_input import BASE as BAD_INPUT_BASE
+
 WALL_S = 30.0  # a hang guard only: each refusal comes before anything runs
 
-BASE = """title: hostile-option case
-sand: hostun
-numerics: {rule: bazant_oh_21}
-tests:
-  - name: t1
-    initial: {p_kPa: 100, e0: 0.60}
-    steps:
-      - {kind: triaxial, drainage: drained, direction: compression, until: {eps_a: 0.002}}
-"""
+BASE = BAD_INPUT_BASE.replace("eps_a: 0.02}", "eps_a: 0.002}")  # the catalogue's config, to 0.2 %
 D_EPS = "(0, 0.05] [-] (the range of numerics.d_eps)"
 RULES = "allowed: bazant_oh_21|33|37 or lebedev_<order>"
 

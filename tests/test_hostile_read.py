@@ -25,18 +25,11 @@ import pytest
 from granlab import reading as R
 from granlab.cli import app
 
+from .test_bad_input import BASE  # the catalogue's config: 21 directions, drained compression to 2 %
+
 REPO = Path(__file__).resolve().parents[1]
 WALL_S = 30.0  # a hang guard: each case is refused within about a second (shared, noisy machines)
 
-BASE = """title: hostile-read case
-sand: hostun
-numerics: {rule: bazant_oh_21}
-tests:
-  - name: t1
-    initial: {p_kPa: 100, e0: 0.60}
-    steps:
-      - {kind: triaxial, drainage: drained, direction: compression, until: {eps_a: 0.02}}
-"""
 
 
 def laughs(levels: int = 9, indent: str = "", prefix: str = "") -> str:
@@ -97,7 +90,7 @@ CONFIG_CASES = {
     "billion_laughs": Case(BASE + "x-laughs:\n" + laughs(indent="  ", prefix="- "),
                            ["more than 20000 keys and values once its aliases are expanded",
                             "allowed: up to 20000 keys and values, each alias counting those it repeats"]),
-    "recursive_alias": Case(BASE.replace("title: hostile-read case", "title: &t [a, *t]"),
+    "recursive_alias": Case(BASE.replace("title: bad-input case", "title: &t [a, *t]"),
                             ["alias *t repeats a node that holds it", "allowed: aliases of complete nodes only"]),
     "sand_passwd": Case(BASE.replace("sand: hostun", "sand: {tmp}/passwd"),
                         ["sand: ", "passwd: (top level): not a sand file: got str",

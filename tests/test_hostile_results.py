@@ -27,16 +27,9 @@ from typer.testing import CliRunner
 
 from granlab.cli import app
 
+from .test_bad_input import BASE  # the catalogue's config: 21 directions, drained compression to 2 %
+
 WALL_S = 30.0
-BASE = """title: hostile result folder
-sand: hostun
-numerics: {rule: bazant_oh_21}
-tests:
-  - name: t1
-    initial: {p_kPa: 100, e0: 0.60}
-    steps:
-      - {kind: triaxial, drainage: drained, direction: compression, until: {eps_a: 0.02}}
-"""
 
 
 @pytest.fixture(scope="module")
