@@ -20,7 +20,9 @@ same state without the limit every size solves);
 after each such failure the cut-back hold keeps the increments below the band.  (Neither the kink's
 smoothness nor the returns' warm starts are the cause; with the bound of a contact bounded at the
 start of the increment taken there, set B runs to 20 % in 2514 increments, but undrained collapses
-of tests/test_collapse.py then fail.)  It is kept here as an expected failure until that is mended.
+of tests/test_collapse.py then fail.)  Mended by taking that bound only as the driver's first
+fallback where an increment's first try fails and the error control would accept its size
+(``_StepRun._other_bound``): set B completes in 2502 increments with no cut-back.
 """
 
 import copy
@@ -110,11 +112,53 @@ def test_set_a_stops_at_a_limit_point_of_eps_a_with_its_proof():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 36, set B: the contractancy limit's bound at the end of the increment (docs/robustness.md)")
 def test_set_b_completes_at_the_defaults():
+    """Set B reaches eps_a = 20 % within its budget, with no cut-back, by switching the contractancy
+    limit's bound to the start of the increment where the first try of an increment fails
+    (``_StepRun._other_bound``).  Before, it used its 5000 increments by eps_a = 3.01 % (552
+    cut-backs); q at 1 and 2 % agrees with that run's tiny increments to 0.2 %."""
     cfg = _config(SET_B)
     res = run_test(cfg, cfg.tests[0])
     assert res.completed, res.reason
+    assert res.meta["increments"] < 3000 and res.meta["cutbacks"] == 0
+    assert res.meta["bound_switches"] >= 1
+    d = res.data
+    q = np.interp([0.01, 0.02], d["eps_a"].to_numpy(), d["q_kPa"].to_numpy())
+    assert q == pytest.approx([627.8, 864.9], rel=3e-3)  # the old code's increments of 2-8e-6
+
+
+def test_the_bound_at_the_start_is_a_constant_of_the_increment_with_an_exact_tangent():
+    """The contact of tests/test_contractancy_limit.py on its surface at the contractancy limit's
+    bound, loaded further in slip, with the bound taken at its committed state
+    (``ContactParams.limit_at_start``, the driver's fallback): the return is plastic, on the yield
+    surface, other than the end-bound return, and its closed-form tangent (the bound's derivative
+    zero) agrees with the complex-step one; off the bound (Eq. 4 far from it) both give the same
+    return, bit for bit."""
+    import dataclasses
+
+    from . import test_contractancy_limit as TL
+    from granlab.micromech import contact as CT
+
+    fn, fr, al, f0 = TL._on_bound()
+    kr = TL.KRR * TL.KN0 * (TL.FN / TL.FREF) ** TL.NE
+    dd = np.array([[0.0, 0.5 * TL.M * TL.FN / kr, 0.0]])
+    end = TL._params("loading_denominator")
+    start = dataclasses.replace(end, limit_at_start=True)
+    assert start.packed()[CT.FLOWSTART] == 1.0 and end.packed()[CT.FLOWSTART] == 0.0
+    ra = CT.integrate_with_tangent(start, fn, fr, al, f0, dd, TL.AB, TL.AD)
+    rc = CT.integrate_with_tangent(dataclasses.replace(start, analytic=False), fn, fr, al, f0, dd, TL.AB, TL.AD)
+    re = CT.integrate_with_tangent(end, fn, fr, al, f0, dd, TL.AB, TL.AD)
+    assert ra[5].n_plastic == 1
+    assert np.hypot(*(ra[1][0] - ra[0][0] * ra[2][0])) == pytest.approx(TL.M * ra[0][0], rel=1e-9)
+    assert abs(ra[0][0] - re[0][0]) > 1e-9 * TL.FN  # another law than the end-bound one
+    assert np.allclose(ra[0], rc[0], rtol=1e-12) and np.allclose(ra[1], rc[1], rtol=1e-12)
+    assert np.max(np.abs(ra[4] - rc[4])) <= 1e-8 * np.max(np.abs(rc[4]))
+    al2 = 0.1 * al
+    fr2 = TL.FN * (al2 + TL.M * np.array([[1.0, 0.0]]))
+    a = CT.integrate_with_tangent(end, fn, fr2, al2, f0, dd, TL.AB, 0.2)
+    b = CT.integrate_with_tangent(start, fn, fr2, al2, f0, dd, TL.AB, 0.2)
+    for u, v in zip(a[:5], b[:5]):
+        assert np.array_equal(u, v)
 
 
 # ------------------------------------------------------------------ the sweep's design and economy

@@ -16,6 +16,7 @@ The step kinds (``steps.py``) say how each kind is driven; the loop here knows n
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -240,6 +241,7 @@ class _TestRun:
         sig0 = test.initial.stress()
         self.ctx = Context(sigma=sig0.copy(), eps=np.zeros(6), e=test.initial.e0)
         self.D = None
+        self.mat_other = None  # the material with the contractancy limit's bound taken the other way (_other_bound)
         # the optional columns: only where a step of the test needs them
         self.any_undrained = any(is_undrained(s) for s in test.steps)
         self.any_cyclic = any(isinstance(s, C.CyclicTriaxialStep) for s in test.steps)
@@ -485,19 +487,23 @@ class _StepRun:
             except ControlFailure as exc:
                 if exc.final:  # a model limit at the committed state: no cut-back passes it
                     raise self.fail(q_old, exc.reason) from None
-                cut += 1
-                t.stats["cutbacks"] += 1
-                if cut <= num.max_cutbacks:
-                    h_try *= 0.5
+                # the first try failed: the same increment with the contractancy limit's bound taken
+                # the other way (``_other_bound``), before any cut-back
+                sol = None if cut or rejected else self._other_bound(r, h_try)
+                if sol is None:
+                    cut += 1
+                    t.stats["cutbacks"] += 1
+                    if cut <= num.max_cutbacks:
+                        h_try *= 0.5
+                        last = False
+                        continue
+                    got = None if rate_tried else self._rate_started(min(h_cut, h_try * 2.0 ** num.max_cutbacks))
+                    rate_tried = True
+                    if got is None:
+                        raise _Rollback(self.fail(q_old, f"{exc.reason} after {num.max_cutbacks} "
+                                                  f"cut-backs (increment {h_try:.3g})")) from None
+                    sol, h_try = got
                     last = False
-                    continue
-                got = None if rate_tried else self._rate_started(min(h_cut, h_try * 2.0 ** num.max_cutbacks))
-                rate_tried = True
-                if got is None:
-                    raise _Rollback(self.fail(q_old, f"{exc.reason} after {num.max_cutbacks} "
-                                              f"cut-backs (increment {h_try:.3g})")) from None
-                sol, h_try = got
-                last = False
             if not self.adaptive:
                 return sol, h_try, last, cut
             err = self.err = self._error(sol, q_old["p_kPa"], h_try)
@@ -523,6 +529,38 @@ class _StepRun:
             t.stats["rejected"] += 1
             h_try = max(self.h_min, h_try * max(MIN_SHRINK, SAFETY * (num.error_tol / err) ** 0.5))
             last = False
+
+    def _other_bound(self, r: Restriction, h: float):
+        """The increment of restriction r solved with the contractancy limit's bound of the contacts
+        that start it on their surface taken the other way: at the committed state
+        (``ContactParams.limit_at_start``) where the test's material takes it at the increment's end,
+        and back; where that solves, the test goes on that way (``_TestRun.mat`` swapped): (solution),
+        else None.  The first fallback of an increment the material Newton cannot solve, before its
+        cut-backs: with the bound at the increment's end the Newton fails on a band of sizes where the
+        contacts at the bound leave it together, and halving below that band and holding there takes
+        increments far smaller than the error control asks for (docs/robustness.md, issue 36 set B).
+        The bound at the start is tried only where the size h would pass the error control, by the
+        last increment's error estimate scaled by the square of the size (the Newton, not the error,
+        keeps the increments small); where the error asks for smaller increments (a collapse that
+        accelerates), the cut-backs come first, as they did.  Where the law has no contractancy limit
+        (or a yield cap) there is nothing to fall back on."""
+        t = self.t
+        if t.mat.contact.contractancy_limit == 0.0 or t.mat.contact.cap:
+            return None
+        if not t.mat.contact.limit_at_start and self.prev is not None and \
+                self.err * (h / self.prev[2]) ** 2 > t.num.error_tol:
+            return None
+        if t.mat_other is None:
+            c = t.mat.contact
+            t.mat_other = dataclasses.replace(t.mat, contact=dataclasses.replace(c, limit_at_start=not c.limit_at_start))
+        t.stats["bound_switches_tried"] = t.stats.get("bound_switches_tried", 0) + 1
+        try:
+            sol = _Solution(*solve_mixed(t.mat_other, t.state, t.ctx.sigma, r, t.D, tol=t.num.control_tol))
+        except ControlFailure:
+            return None
+        t.stats["bound_switches"] = t.stats.get("bound_switches", 0) + 1
+        t.mat, t.mat_other = t.mat_other, t.mat
+        return sol
 
     def _rate_started(self, h0: float):
         """Where the material Newton cannot solve the increment at any of its cut-backs: the

@@ -64,7 +64,7 @@ _jit_noref = _kernels.jit(cache=True, nogil=True, _nrt=False)
 
 # layout of the packed parameter vector
 (KN0, NE, KRR, FREF, FFLOOR, M, AD, H, V, X, L, HMODE, CAP, NCAP, RHOC, TOL, SUBSTEPS,
- MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC, FLOWLIM, MEMORY) = _LAYOUT = range(25)
+ MAXIT, PHI_C, PHI_KFLOOR, PHI_FLOOR, PHI_CF, ANALYTIC, FLOWLIM, FLOWSTART, MEMORY) = _LAYOUT = range(26)
 N_PACKED = len(_LAYOUT)  # the length of ContactParams.packed()
 HSCALED = HMODE  # the slot's former name (then a flag: 1 = k_n/f_n, 0 = per mm)
 # HMODE: the hardening scale h_eff of Eq. 5 as an integer code (docs/model.md section 4.3,
@@ -88,6 +88,10 @@ REVERSAL_FLOOR = 1e-2  # the (smooth) floor of the distance (alpha - alpha_in).s
 # (c = (1 - n_e) k_n0 f_ref^-n_e, k_n(f_floor), phi(f_floor), c f_ref^n_e), computed once when packed
 # FLOWLIM: the contractancy limit (`_limited_flow`): the margin beta kept in the loading denominator, 0 = none
 CONTRACTANCY_LIMITS = {"loading_denominator": 0.1, "none": 0.0}
+# FLOWSTART: 1 = the bound of the contractancy limit of a contact that starts the increment on its
+# surface taken at that committed state (`_start_bound`), a constant of the increment; 0 = at the
+# increment's end (the default).  The driver's fallback for an increment it cannot solve otherwise
+# (granlab/driver/run.py, `_StepRun._solve`; docs/robustness.md, issue 36 set B)
 # ANALYTIC: 1 = the open-wedge Jacobians and the elastic tangent in closed form (real arithmetic,
 # the default); 0 = every derivative by complex step of the residual (the reference path)
 # status codes of the compiled kernel
@@ -120,6 +124,7 @@ class ContactParams:
     max_iter: int = 60  # the kernel's own: local Newton iterations
     analytic: bool = True  # closed-form Jacobians where they exist (False: complex step throughout)
     memory: int = 0  # the hardening memory, a code of HARDENING_MEMORIES (0: none)
+    limit_at_start: bool = False  # FLOWSTART: the contractancy limit's bound at the increment's start
 
     def packed(self) -> np.ndarray:
         """The parameters as the flat float vector of the compiled kernel (N_PACKED entries, with
@@ -131,7 +136,7 @@ class ContactParams:
                          self.n_cap, self.rho_c, self.tol, float(max(1, int(self.substeps))),
                          float(self.max_iter), c, k_floor, self.f_floor ** (1.0 - self.ne) / c,
                          c * self.f_ref ** self.ne, float(self.analytic), float(self.contractancy_limit),
-                         float(int(self.memory))])
+                         float(self.limit_at_start), float(int(self.memory))])
 
 
 class ContactFailure(SimulationFailure):
@@ -319,6 +324,32 @@ def _limited_flow(pp, Rn, fn, kn, kr, a1, a2, q1, q2, r_ef, h1, h2):
     return Rn, False
 
 
+@_jit_inline
+def _start_bound(pp, x, ab, Rn):
+    """The contractancy limit with its bound taken at the committed state x (pp[FLOWSTART]):
+    `_limited_flow`'s bound of x's own force, back-ratio, direction (s = unit(f_r/f_n - alpha)),
+    hardening and tangent stiffnesses, where x is on its open-wedge surface; Eq. 4 unlimited
+    elsewhere.  Returns (R_n, 2 where the bound is active, else 0): a constant of the increment."""
+    if pp[FLOWLIM] == 0.0 or pp[CAP] != 0.0 or not x[0].real > pp[FFLOOR]:
+        return Rn, 0
+    fn = x[0]
+    a1, a2 = x[3], x[4]
+    r1, r2 = x[1] / fn - a1, x[2] / fn - a2
+    nr = (r1 * r1 + r2 * r2) ** 0.5
+    m = pp[M]
+    if not nr.real >= (1.0 - 1e-6) * m:
+        return Rn, 0
+    kn = _normal_law(pp, fn)[1]
+    q1, q2 = m * r1 / nr, m * r2 / nr
+    ai1, ai2 = _reversal_point(x)
+    h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, m + 0.0 * fn, ab, ai1, ai2)
+    rmax, limited = _limited_flow(pp, np.inf + 0.0 * fn, fn, kn, pp[KRR] * kn, a1, a2, q1, q2, m + 0.0 * fn,
+                                  h1, h2)
+    if limited and Rn.real > rmax.real:
+        return rmax + 0.0 * Rn, 2
+    return Rn, 0
+
+
 @_jit
 def _cap_hardening(pp, f0, Rn):
     """d f_n0 per unit multiplier: f_n0 <R_n> / (rho_c l)."""
@@ -421,8 +452,11 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
         fr2 = fn * a2 + z2
     ai1, ai2 = _reversal_point(x)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2)
-    Rn = _limited_flow(pp, _normal_flow(pp, a1, a2, q1, q2, r_ef, ad), fn, kn, kr, a1, a2, q1, q2, r_ef,
-                       h1, h2)[0]
+    if pp[FLOWSTART] != 0.0:
+        Rn = _start_bound(pp, x, ab, _normal_flow(pp, a1, a2, q1, q2, r_ef, ad))[0]
+    else:
+        Rn = _limited_flow(pp, _normal_flow(pp, a1, a2, q1, q2, r_ef, ad), fn, kn, kr, a1, a2, q1, q2, r_ef,
+                           h1, h2)[0]
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     if pp[CAP] != 0.0:
         E[3] = (f0 - f0_a - lam * _cap_hardening(pp, f0, Rn)) / f0_a
@@ -552,8 +586,9 @@ def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rh
     """The derivative of an open-wedge evaluation (its quantities given) along direction k:
     v_k = (f_n, alpha)_k for k < 3, d_(k-3) = (d_n, d_r1, d_r2)_(k-3) for k >= 3.
     Returns (dE0, dE1, dE2, d f_r1, d f_r2).  The hardening map, whatever its scale, by one
-    complex step of `_hardening` (r_ef = r_s fixed on the open wedge).  ``limited``: R_n is the
-    bound of `_limited_flow`, differentiated through k_r, f_n, alpha, s = q/r_s, h and k_n."""
+    complex step of `_hardening` (r_ef = r_s fixed on the open wedge).  ``limited`` 1: R_n is the
+    bound of `_limited_flow`, differentiated through k_r, f_n, alpha, s = q/r_s, h and k_n; 2: the
+    bound of the committed state (`_start_bound`), a constant; 0: Eq. 4."""
     r_ef = rs
     h = COMPLEX_STEP
     dfn = 1.0 if k == 0 else 0.0
@@ -574,7 +609,9 @@ def _wedge_direction(pp, ab, k, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1, z2, rh
                         complex(r_ef, 0.0), ab, complex(ai1, 0.0), complex(ai2, 0.0))
     dh1 = c1.imag / h
     dh2 = c2.imag / h
-    if limited:  # R_n = (1 - beta) num / den, num = k_r r + f_n s.h, den = (alpha.s + r) k_n, s = q/r
+    if limited == 2:  # the bound of the committed state (`_start_bound`): a constant of the increment
+        dRn = 0.0
+    elif limited == 1:  # R_n = (1 - beta) num / den, num = k_r r + f_n s.h, den = (alpha.s + r) k_n, s = q/r
         s1, s2, ds1, ds2 = q1 / r_ef, q2 / r_ef, dq1 / r_ef, dq2 / r_ef
         num = kr * r_ef + fn * (s1 * h1 + s2 * h2)
         dnum = dkr_k * r_ef + dfn * (s1 * h1 + s2 * h2) + fn * (ds1 * h1 + s1 * dh1 + ds2 * h2 + s2 * dh2)
@@ -607,8 +644,12 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     r_ef = rs
     ai1, ai2 = _reversal_point(x)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2)
-    Rn, limited = _limited_flow(pp, _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex), fn, kn, kr, a1, a2, q1,
-                                q2, r_ef, h1, h2)
+    if pp[FLOWSTART] != 0.0:
+        Rn, limited = _start_bound(pp, x, ab, _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex))
+    else:
+        Rn, lim_end = _limited_flow(pp, _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex), fn, kn, kr, a1, a2,
+                                    q1, q2, r_ef, h1, h2)
+        limited = 1 if lim_end else 0
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     out[0] = fn
     out[1] = fn * (a1 + q1)
@@ -641,7 +682,7 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2] = kr, dkr, w1, w2
     wk[WK_Z1], wk[WK_Z2], wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM] = z1, z2, rho, rho_s, rs, lam
     wk[WK_Q1], wk[WK_Q2], wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE] = q1, q2, Rn, h1, h2, scale_n
-    wk[WK_LIMITED] = 1.0 if limited else 0.0
+    wk[WK_LIMITED] = float(limited)
     wk[WK_AI1], wk[WK_AI2] = ai1, ai2
 
 
@@ -652,7 +693,7 @@ def _wedge_inputs(pp, wk, ab, B, Doi):
     fn, a1, a2, kn, dkn = wk[WK_FN], wk[WK_A1], wk[WK_A2], wk[WK_KN], wk[WK_DKN]
     kr, dkr, w1, w2, z1, z2 = wk[WK_KR], wk[WK_DKR], wk[WK_W1], wk[WK_W2], wk[WK_Z1], wk[WK_Z2]
     rho, rho_s, rs, lam, q1, q2 = wk[WK_RHO], wk[WK_RHOS], wk[WK_RS], wk[WK_LAM], wk[WK_Q1], wk[WK_Q2]
-    Rn, h1, h2, scale_n, limited = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE], wk[WK_LIMITED] != 0.0
+    Rn, h1, h2, scale_n, limited = wk[WK_RN], wk[WK_H1], wk[WK_H2], wk[WK_SCALE], int(wk[WK_LIMITED])
     ai1, ai2 = wk[WK_AI1], wk[WK_AI2]
     for j in range(3):
         dE0, dE1, dE2, dfr1, dfr2 = _wedge_direction(pp, ab, j + 3, fn, a1, a2, kn, dkn, kr, dkr, w1, w2, z1,
