@@ -132,8 +132,8 @@ def test_the_bound_at_the_start_is_a_constant_of_the_increment_with_an_exact_tan
     bound, loaded further in slip, with the bound taken at its committed state
     (``ContactParams.limit_at_start``, the driver's fallback): the return is plastic, on the yield
     surface, other than the end-bound return, and its closed-form tangent (the bound's derivative
-    zero) agrees with the complex-step one; off the bound (Eq. 4 far from it) both give the same
-    return, bit for bit."""
+    zero) agrees with the complex-step one; off the bound (Eq. 4 far from it), and for a contact
+    that starts inside its surface, both give the same return, bit for bit."""
     import dataclasses
 
     from . import test_contractancy_limit as TL
@@ -159,6 +159,16 @@ def test_the_bound_at_the_start_is_a_constant_of_the_increment_with_an_exact_tan
     b = CT.integrate_with_tangent(start, fn, fr2, al2, f0, dd, TL.AB, 0.2)
     for u, v in zip(a[:5], b[:5]):
         assert np.array_equal(u, v)
+    # a contact that starts the increment inside its surface keeps the end state's bound (not Eq. 4
+    # unlimited, whose return here keeps the elastic trial off the surface): the same return
+    fr_in = TL.FN * (al + 0.5 * TL.M * np.array([[1.0, 0.0]]))
+    d1 = np.array([[0.0, TL.M * TL.FN / kr, 0.0]])
+    a = CT.integrate_with_tangent(end, fn, fr_in, al, f0, d1, TL.AB, TL.AD)
+    b = CT.integrate_with_tangent(start, fn, fr_in, al, f0, d1, TL.AB, TL.AD)
+    u = CT.integrate_with_tangent(TL._params("none"), fn, fr_in, al, f0, d1, TL.AB, TL.AD)
+    assert a[5].n_plastic == 1 and abs(a[0][0] - u[0][0]) > 1e-6 * TL.FN
+    for x, y in zip(a[:5], b[:5]):
+        assert np.array_equal(x, y)
 
 
 # ------------------------------------------------------------------ the sweep's design and economy

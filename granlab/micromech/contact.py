@@ -328,17 +328,20 @@ def _limited_flow(pp, Rn, fn, kn, kr, a1, a2, q1, q2, r_ef, h1, h2):
 def _start_bound(pp, x, ab, Rn):
     """The contractancy limit with its bound taken at the committed state x (pp[FLOWSTART]):
     `_limited_flow`'s bound of x's own force, back-ratio, direction (s = unit(f_r/f_n - alpha)),
-    hardening and tangent stiffnesses, where x is on its open-wedge surface; Eq. 4 unlimited
-    elsewhere.  Returns (R_n, 2 where the bound is active, else 0): a constant of the increment."""
-    if pp[FLOWLIM] == 0.0 or pp[CAP] != 0.0 or not x[0].real > pp[FFLOOR]:
+    hardening and tangent stiffnesses, where x is on its open-wedge surface: a constant of the
+    increment.  Returns (R_n, 2 where that bound is active, 0 where it is not, -1 for a contact that
+    starts the increment inside its surface, whose bound is then the end state's, `_limited_flow`)."""
+    if pp[FLOWLIM] == 0.0 or pp[CAP] != 0.0:
         return Rn, 0
+    if not x[0].real > pp[FFLOOR]:
+        return Rn, -1
     fn = x[0]
     a1, a2 = x[3], x[4]
     r1, r2 = x[1] / fn - a1, x[2] / fn - a2
     nr = (r1 * r1 + r2 * r2) ** 0.5
     m = pp[M]
     if not nr.real >= (1.0 - 1e-6) * m:
-        return Rn, 0
+        return Rn, -1
     kn = _normal_law(pp, fn)[1]
     q1, q2 = m * r1 / nr, m * r2 / nr
     ai1, ai2 = _reversal_point(x)
@@ -452,11 +455,11 @@ def _residual(pp, x, cx, d, v, ab, ad, E, out):
         fr2 = fn * a2 + z2
     ai1, ai2 = _reversal_point(x)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2)
+    Rn, at = _normal_flow(pp, a1, a2, q1, q2, r_ef, ad), -1
     if pp[FLOWSTART] != 0.0:
-        Rn = _start_bound(pp, x, ab, _normal_flow(pp, a1, a2, q1, q2, r_ef, ad))[0]
-    else:
-        Rn = _limited_flow(pp, _normal_flow(pp, a1, a2, q1, q2, r_ef, ad), fn, kn, kr, a1, a2, q1, q2, r_ef,
-                           h1, h2)[0]
+        Rn, at = _start_bound(pp, x, ab, Rn)
+    if at < 0:
+        Rn = _limited_flow(pp, Rn, fn, kn, kr, a1, a2, q1, q2, r_ef, h1, h2)[0]
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     if pp[CAP] != 0.0:
         E[3] = (f0 - f0_a - lam * _cap_hardening(pp, f0, Rn)) / f0_a
@@ -644,11 +647,11 @@ def _wedge_eval(pp, x, cx, d, v, ab, ad, E, out, J, Dov, wk, ex):
     r_ef = rs
     ai1, ai2 = _reversal_point(x)
     h1, h2 = _hardening(pp, fn, kn, a1, a2, q1, q2, r_ef, ab, ai1, ai2)
+    Rn, limited = _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex), -1
     if pp[FLOWSTART] != 0.0:
-        Rn, limited = _start_bound(pp, x, ab, _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex))
-    else:
-        Rn, lim_end = _limited_flow(pp, _normal_flow_e(pp, a1, a2, q1, q2, r_ef, ad, ex), fn, kn, kr, a1, a2,
-                                    q1, q2, r_ef, h1, h2)
+        Rn, limited = _start_bound(pp, x, ab, Rn)
+    if limited < 0:
+        Rn, lim_end = _limited_flow(pp, Rn, fn, kn, kr, a1, a2, q1, q2, r_ef, h1, h2)
         limited = 1 if lim_end else 0
     E[0], E[1], E[2] = _flow_residual(x[3], x[4], d[0], scale_n, dphi, lam, Rn, a1, a2, h1, h2)
     out[0] = fn
