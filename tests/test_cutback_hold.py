@@ -29,7 +29,19 @@ def _run():
 
 
 @pytest.mark.slow
+def test_the_bound_switch_leaves_this_case_no_cut_back():
+    """Since the contractancy limit's bound can be taken at the increment's start as the first
+    fallback (``_StepRun._other_bound``, issue 36 set B), this case switches once and needs no
+    cut-back at all, so the hold has nothing to spare here."""
+    res = _run()
+    assert res.status == R.COMPLETED and res.meta["cutbacks"] == 0
+    assert res.meta.get("bound_switches", 0) >= 1
+
+
+@pytest.mark.slow
 def test_the_hold_spares_the_failed_tries_and_changes_nothing_else(monkeypatch):
+    """The hold itself, on the path that needs cut-backs: the bound switch turned off (as before it)."""
+    monkeypatch.setattr(R._StepRun, "_other_bound", lambda self, r, h: None)
     held = _run()
     monkeypatch.setattr(R, "CUTBACK_HOLD", 0)
     free = _run()
