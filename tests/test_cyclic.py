@@ -19,6 +19,8 @@ from granlab.cyclic import read_measured_onset
 from granlab.driver import run_test
 from granlab.io import results_table, summarize
 
+from .test_bad_input import BASE as BAD_INPUT_BASE, STEP as BAD_INPUT_STEP
+
 REPO = Path(__file__).resolve().parents[1]
 RECORDS = REPO / "experiments" / "toyoura_fujian_cyclic"
 NAMES = sorted(p.stem for p in RECORDS.glob("*.csv"))
@@ -191,15 +193,7 @@ def test_no_n_column_without_an_onset_block(tmp_path):
 
 
 # ---------------------------------------------------------------- refused up front
-BASE = """title: cyclic case
-sand: hostun
-numerics: {rule: bazant_oh_21}
-tests:
-  - name: t1
-    initial: {p_kPa: 100, e0: 0.60}
-    steps:
-      - STEP
-"""
+BASE = BAD_INPUT_BASE.replace(BAD_INPUT_STEP, "STEP")  # the bad-input catalogue's config, its step a slot
 
 
 @pytest.mark.parametrize("step, needles", [
